@@ -1,0 +1,10 @@
+add_executable(ptcr
+  ptcr/main.cpp
+  ptcr/cli_common.cpp
+  ptcr/cmd_render.cpp
+  ptcr/cmd_info.cpp
+  ptcr/progress.cpp
+)
+target_link_libraries(ptcr PRIVATE ptcr_renderer CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
+target_compile_definitions(ptcr PRIVATE PTCR_VERSION="${PROJECT_VERSION}")
+set_target_properties(ptcr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

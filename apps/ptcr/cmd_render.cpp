@@ -1,0 +1,206 @@
+// `ptcr render SCENE`: headless progressive rendering to PNG / EXR / PFM.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "progress.h"
+#include "renderer/image_io.h"
+#include "renderer/render_scene.h"
+#include "renderer/render_session.h"
+
+namespace ptcr::cli {
+
+namespace {
+constexpr int kMaxSide = 16384;
+constexpr long long kMaxPixels = 64ll * 1024 * 1024;
+}  // namespace
+
+void add_render_command(CLI::App& app, RenderOptions& o) {
+    CLI::App* cmd = app.add_subcommand("render", "Render a scene to an image file, headless");
+    cmd->add_option("scene", o.scene, "Scene file or builtin:NAME (see `ptcr scenes`)")->required();
+    cmd->add_option("-o,--output", o.output,
+                    "Output image: .png (exposed, tone mapped, sRGB 8-bit), .exr or .pfm (linear "
+                    "float radiance). Default: SCENE-NAME.png");
+    cmd->add_option("--spp", o.spp, "Samples per pixel (default 64; with --time only, unlimited)");
+    cmd->add_option("--time", o.time, "Stop after this many seconds (at a pass boundary)");
+    cmd->add_option("--width", o.width, "Image width in pixels");
+    cmd->add_option("--height", o.height, "Image height in pixels (default 720, or 960x720)");
+    cmd->add_option("--seed", o.seed, "Random seed (same seed and spp: bit-identical image)");
+    cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)");
+    cmd->add_option("--max-bounces", o.max_bounces,
+                    "Maximum scattering events per path (0: emitters only, 1: direct light)");
+    cmd->add_option("--camera", o.camera, "Camera by name or index (default: the scene's first)");
+    cmd->add_option("--background", o.background,
+                    "R,G,B: replace the background with a constant environment of this radiance");
+    cmd->add_option("--stats", o.stats, "Write render statistics as JSON to this file");
+    cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
+    cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
+    cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default)");
+    cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
+}
+
+int run_render(const RenderOptions& o) {
+    auto usage = [](const std::string& m) {
+        std::fprintf(stderr, "error: %s\nRun with --help for more information.\n", m.c_str());
+        return kExitUsage;
+    };
+    // Validate the command line before any work.
+    if (o.spp == 0 || o.spp < -1 || o.spp > 1000000000ll) return usage("--spp must be between 1 and 1e9");
+    if (o.time < 0.0 || !std::isfinite(o.time) || o.time > 1e7) return usage("--time must be a positive number of seconds");
+    if (o.width < 0 || o.width > kMaxSide || o.height < 0 || o.height > kMaxSide)
+        return usage("--width and --height must be between 1 and " + std::to_string(kMaxSide));
+    if (o.threads < 0 || o.threads > 4096) return usage("--threads must be between 0 (all) and 4096");
+    if (o.max_bounces < -1 || o.max_bounces > 100000) return usage("--max-bounces must be between 0 and 100000");
+    if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return usage("--exposure must be between -100 and 100 EV");
+    auto tonemap = parse_tonemap(o.tonemap);
+    if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral");
+    std::optional<Vec3> background;
+    if (!o.background.empty()) {
+        background = parse_rgb(o.background);
+        if (!background) return usage("--background needs R,G,B: three non-negative numbers, e.g. 1,1,1");
+    }
+    std::string output = o.output;
+    if (!output.empty() && !image_format_for(output))
+        return usage("unknown output format '" + output + "' (use .png, .exr or .pfm)");
+
+    auto desc = load_or_report(o.scene, o.quiet);
+    if (!desc) return kExitFailure;
+    if (output.empty()) output = (desc->name.empty() ? std::string("render") : desc->name) + ".png";
+
+    BakeOptions bake;
+    bake.background_override = background;
+    bake.use_bvh = !o.no_bvh;
+    Diagnostics diag;
+    auto t_bake = std::chrono::steady_clock::now();
+    auto scene = RenderScene::bake(*desc, bake, diag);
+    double bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_bake).count();
+    if (report(diag, o.quiet)) return kExitFailure;
+
+    std::string cam_error;
+    const Aabb b = scene->bounds();
+    auto cam = choose_camera(*desc, o.camera, Vec3d(b.empty() ? Vec3(0.0f) : b.lo),
+                             Vec3d(b.empty() ? Vec3(0.0f) : b.hi), &cam_error);
+    if (!cam) return usage(cam_error);
+
+    // Image size: explicit values win; otherwise 720 high and the camera's aspect (or 4:3).
+    double aspect = cam->aspect > 0.0 ? cam->aspect : 4.0 / 3.0;
+    int w = o.width, h = o.height;
+    if (w == 0 && h == 0) {
+        h = desc->settings.height > 0 ? desc->settings.height : 720;
+        w = desc->settings.width > 0 ? desc->settings.width : static_cast<int>(std::lround(h * aspect));
+    } else if (w == 0) {
+        w = static_cast<int>(std::lround(h * aspect));
+    } else if (h == 0) {
+        h = static_cast<int>(std::lround(w / aspect));
+    }
+    w = std::clamp(w, 1, kMaxSide);
+    h = std::clamp(h, 1, kMaxSide);
+    if (static_cast<long long>(w) * h > kMaxPixels) return usage("image too large (at most 64 Mpixels)");
+
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    if (o.spp > 0) rs.spp = static_cast<uint64_t>(o.spp);
+    else rs.spp = o.time > 0.0 ? 0 : static_cast<uint64_t>(desc->settings.spp > 0 ? desc->settings.spp : 64);
+    rs.time_limit = o.time;
+    rs.seed = o.seed;
+    rs.threads = o.threads;
+    rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc->settings.max_bounces;
+
+    Camera camera(*cam, w, h);
+    RenderSession session(scene, camera, rs);
+    const bool show_progress = !o.quiet && stderr_is_terminal();
+    session.start();
+    while (session.running()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (!show_progress) continue;
+        RenderProgress p = session.progress();
+        double total_samples = static_cast<double>(rs.spp) * w * h;
+        double frac = rs.spp > 0 ? static_cast<double>(p.pixel_samples) / total_samples : 0.0;
+        if (o.time > 0.0) frac = std::max(frac, p.seconds / o.time);
+        double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
+        double eta = frac > 0 ? p.seconds * (1.0 - frac) / frac : -1.0;
+        draw_progress(frac, p.spp_done, rs.spp, mrays, eta);
+    }
+    session.wait();
+    if (show_progress) finish_progress();
+
+    RenderProgress p = session.progress();
+    FilmSnapshot snap = session.snapshot();
+    ImageRgbF img{snap.width, snap.height, std::move(snap.rgb)};
+    DisplaySettings display;
+    display.exposure_ev = static_cast<float>(o.exposure);
+    display.tonemap = *tonemap;
+    if (img.width == 0) {
+        std::fprintf(stderr, "error: %s: no samples were rendered\n", o.scene.c_str());
+        return kExitFailure;
+    }
+    if (auto err = write_image(output, img, display)) {
+        std::fprintf(stderr, "error: %s: %s\n", output.c_str(), err->c_str());
+        return kExitFailure;
+    }
+    const double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
+    auto effects = scene->effects().names();
+    if (camera.has_depth_of_field()) effects.push_back("depth_of_field");
+
+    if (!o.stats.empty()) {
+        nlohmann::json j;
+        j["scene"] = o.scene;
+        j["output"] = output;
+        j["width"] = w;
+        j["height"] = h;
+        j["spp"] = snap.min_spp;
+        j["passes"] = p.passes;
+        j["seconds"] = p.seconds;
+        j["bake_seconds"] = bake_seconds;
+        j["bvh_build_seconds"] = scene->bvh_build_seconds();
+        j["rays"] = p.rays;
+        j["mrays_per_s"] = mrays;
+        j["invalid_samples"] = p.invalid_samples;
+        j["invalid_sample_list"] = nlohmann::json::array();
+        for (const InvalidSample& s : session.invalid_samples())
+            j["invalid_sample_list"].push_back({{"x", s.x}, {"y", s.y}, {"sample", s.sample}});
+        j["effects"] = effects;
+        j["seed"] = rs.seed;
+        j["threads"] = rs.threads > 0 ? rs.threads : static_cast<int>(std::thread::hardware_concurrency());
+        j["max_bounces"] = rs.integrator.max_bounces;
+        j["triangles"] = scene->triangle_count();
+        j["spheres"] = scene->sphere_count();
+        j["lights"] = scene->lights().size();
+        j["bvh_nodes"] = scene->bvh().nodes().size();
+        j["bvh"] = bake.use_bvh;
+        std::string tmp = o.stats + ".tmp-ptcr";
+        {
+            std::ofstream f(tmp);
+            f << j.dump(2) << "\n";
+            if (!f) {
+                std::fprintf(stderr, "error: %s: cannot write statistics\n", o.stats.c_str());
+                return kExitFailure;
+            }
+        }
+        std::error_code ec;
+        std::filesystem::rename(tmp, o.stats, ec);
+        if (ec) {
+            std::fprintf(stderr, "error: %s: %s\n", o.stats.c_str(), ec.message().c_str());
+            return kExitFailure;
+        }
+    }
+    if (!o.quiet) {
+        std::printf("wrote %s  (%dx%d, %llu spp, %.2f s, %.2f Mrays/s", output.c_str(), w, h,
+                    static_cast<unsigned long long>(snap.min_spp), p.seconds, mrays);
+        if (p.invalid_samples) std::printf(", %llu INVALID samples", static_cast<unsigned long long>(p.invalid_samples));
+        std::printf(")\n");
+    }
+    if (p.invalid_samples)
+        std::fprintf(stderr, "warning: %llu samples were NaN or infinite and were recorded as black\n",
+                     static_cast<unsigned long long>(p.invalid_samples));
+    return kExitOk;
+}
+
+}  // namespace ptcr::cli

@@ -1,0 +1,23 @@
+# Flags for PTCR's own targets only (linked PRIVATE), never for third-party code.
+add_library(ptcr_warnings INTERFACE)
+target_compile_options(ptcr_warnings INTERFACE
+  -Wall -Wextra -Wshadow -Wdouble-promotion -Wnon-virtual-dtor)
+if(PTCR_WERROR)
+  target_compile_options(ptcr_warnings INTERFACE -Werror)
+endif()
+
+# Options shared by all our targets: determinism and optional tuning / sanitizers.
+add_library(ptcr_options INTERFACE)
+# No FMA contraction: results must not depend on what the compiler fuses.
+target_compile_options(ptcr_options INTERFACE -ffp-contract=off)
+if(PTCR_NATIVE)
+  target_compile_options(ptcr_options INTERFACE -march=native)
+endif()
+if(PTCR_ASAN)
+  target_compile_options(ptcr_options INTERFACE -fsanitize=address -fno-omit-frame-pointer)
+  target_link_options(ptcr_options INTERFACE -fsanitize=address)
+endif()
+if(PTCR_UBSAN)
+  target_compile_options(ptcr_options INTERFACE -fsanitize=undefined -fno-sanitize-recover=undefined)
+  target_link_options(ptcr_options INTERFACE -fsanitize=undefined)
+endif()

@@ -1,0 +1,10 @@
+add_library(ptcr_engine STATIC
+  math.cpp
+  diagnostics.cpp
+  scene_desc.cpp
+  mesh_shapes.cpp
+  builtin_scenes.cpp
+  scene_loader.cpp
+)
+target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options PRIVATE ptcr_warnings)

@@ -1,0 +1,127 @@
+#include "engine/builtin_scenes.h"
+
+#include "engine/mesh_shapes.h"
+
+namespace ptcr {
+
+const std::vector<BuiltinSceneInfo>& builtin_scenes() {
+    static const std::vector<BuiltinSceneInfo> kScenes = {
+        {"cornell", "the classic Cornell box (measured geometry and colours) with its area light"},
+        {"furnace", "white furnace: a diffuse sphere of albedo 1 under a uniform environment of 1"},
+        {"furnace-half", "a diffuse sphere of albedo 0.5 under a uniform environment of 1"},
+    };
+    return kScenes;
+}
+
+std::optional<SceneDesc> make_builtin_scene(const std::string& name) {
+    if (name == "cornell") return make_cornell_box();
+    if (name == "furnace") return make_furnace_scene(1.0f);
+    if (name == "furnace-half") return make_furnace_scene(0.5f);
+    return std::nullopt;
+}
+
+namespace {
+
+// Cornell box data (https://www.graphics.cornell.edu/online/box/data.html), millimetres.
+Vec3 mm(float x, float y, float z) { return Vec3(x, y, z) * 0.001f; }
+
+void add_quad(SceneDesc& s, const std::string& name, MaterialId mat, Vec3 a, Vec3 b, Vec3 c,
+              Vec3 d) {
+    MeshDesc m = make_quad_from_corners(a, b, c, d);
+    m.name = name;
+    ObjectDesc o;
+    o.name = name;
+    o.shape = ShapeKind::Mesh;
+    o.mesh = s.add_mesh(std::move(m));
+    o.material = mat;
+    s.add_object(std::move(o));
+}
+
+// A box block given by its four top corners (counter-clockwise seen from above) and height.
+void add_block(SceneDesc& s, const std::string& name, MaterialId mat, const Vec3 top[4],
+               float height) {
+    MeshDesc m;
+    m.name = name;
+    auto quad = [&](Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+        MeshDesc q = make_quad_from_corners(a, b, c, d);
+        auto base = static_cast<uint32_t>(m.positions.size());
+        m.positions.insert(m.positions.end(), q.positions.begin(), q.positions.end());
+        m.normals.insert(m.normals.end(), q.normals.begin(), q.normals.end());
+        m.uvs.insert(m.uvs.end(), q.uvs.begin(), q.uvs.end());
+        for (uint32_t i : q.indices) m.indices.push_back(base + i);
+    };
+    Vec3 bottom[4];
+    for (int i = 0; i < 4; ++i) bottom[i] = top[i] - Vec3(0, height, 0);
+    quad(top[0], top[1], top[2], top[3]);
+    for (int i = 0; i < 4; ++i) {
+        int j = (i + 1) % 4;
+        quad(bottom[i], bottom[j], top[j], top[i]);
+    }
+    quad(bottom[3], bottom[2], bottom[1], bottom[0]);
+    ObjectDesc o;
+    o.name = name;
+    o.mesh = s.add_mesh(std::move(m));
+    o.material = mat;
+    s.add_object(std::move(o));
+}
+
+}  // namespace
+
+SceneDesc make_cornell_box() {
+    SceneDesc s;
+    s.name = "cornell";
+    // Reflectances and emission: the widely used RGB fit of the measured spectra.
+    MaterialId white = s.add_material({"white", {0.725f, 0.71f, 0.68f}, {0, 0, 0}, false});
+    MaterialId red = s.add_material({"red", {0.63f, 0.065f, 0.05f}, {0, 0, 0}, false});
+    MaterialId green = s.add_material({"green", {0.14f, 0.45f, 0.091f}, {0, 0, 0}, false});
+    MaterialId light = s.add_material({"light", {0.78f, 0.78f, 0.78f}, {17.0f, 12.0f, 4.0f}, false});
+
+    add_quad(s, "floor", white, mm(552.8f, 0, 0), mm(0, 0, 0), mm(0, 0, 559.2f), mm(549.6f, 0, 559.2f));
+    add_quad(s, "ceiling", white, mm(556, 548.8f, 0), mm(556, 548.8f, 559.2f), mm(0, 548.8f, 559.2f),
+             mm(0, 548.8f, 0));
+    add_quad(s, "back wall", white, mm(549.6f, 0, 559.2f), mm(0, 0, 559.2f), mm(0, 548.8f, 559.2f),
+             mm(556, 548.8f, 559.2f));
+    add_quad(s, "green wall", green, mm(0, 0, 559.2f), mm(0, 0, 0), mm(0, 548.8f, 0),
+             mm(0, 548.8f, 559.2f));
+    add_quad(s, "red wall", red, mm(552.8f, 0, 0), mm(549.6f, 0, 559.2f), mm(556, 548.8f, 559.2f),
+             mm(556, 548.8f, 0));
+    // The light hangs 0.5 mm below the ceiling and faces down.
+    add_quad(s, "light", light, mm(343, 548.3f, 227), mm(343, 548.3f, 332), mm(213, 548.3f, 332),
+             mm(213, 548.3f, 227));
+    const Vec3 short_top[4] = {mm(130, 165, 65), mm(82, 165, 225), mm(240, 165, 272), mm(290, 165, 114)};
+    add_block(s, "short block", white, short_top, 0.165f);
+    const Vec3 tall_top[4] = {mm(423, 330, 247), mm(265, 330, 296), mm(314, 330, 456), mm(472, 330, 406)};
+    add_block(s, "tall block", white, tall_top, 0.330f);
+
+    CameraDesc cam;
+    cam.name = "front";
+    cam.position = {0.278, 0.273, -0.800};
+    cam.target = {0.278, 0.273, 0.0};
+    cam.vfov_deg = 39.3077;
+    cam.aspect = 1.0;
+    s.add_camera(cam);
+    s.background.color = Vec3(0.0f);
+    return s;
+}
+
+SceneDesc make_furnace_scene(float albedo) {
+    SceneDesc s;
+    s.name = albedo == 1.0f ? "furnace" : "furnace-half";
+    MaterialId mat = s.add_material({"diffuse", Vec3(albedo), Vec3(0.0f), false});
+    ObjectDesc o;
+    o.name = "sphere";
+    o.shape = ShapeKind::Sphere;
+    o.material = mat;
+    s.add_object(o);
+    CameraDesc cam;
+    cam.name = "front";
+    cam.position = {0, 0, 4};
+    cam.target = {0, 0, 0};
+    cam.vfov_deg = 30;
+    cam.aspect = 1.0;
+    s.add_camera(cam);
+    s.background.color = Vec3(1.0f);
+    return s;
+}
+
+}  // namespace ptcr

@@ -1,0 +1,26 @@
+#pragma once
+// Scenes built into the program, addressed as "builtin:NAME".
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/scene_desc.h"
+
+namespace ptcr {
+
+struct BuiltinSceneInfo {
+    std::string name;
+    std::string description;
+};
+
+/// Every built-in scene, in the order `ptcr scenes` lists them.
+const std::vector<BuiltinSceneInfo>& builtin_scenes();
+/// The scene called `name` (without the "builtin:" prefix), or nothing if there is none.
+std::optional<SceneDesc> make_builtin_scene(const std::string& name);
+
+/// The classic Cornell box (the measured Cornell data, in metres) with its ceiling light.
+SceneDesc make_cornell_box();
+/// A diffuse sphere of the given albedo under a uniform white environment: a furnace.
+SceneDesc make_furnace_scene(float albedo);
+
+}  // namespace ptcr

@@ -1,0 +1,34 @@
+#include "engine/scene_desc.h"
+
+#include <cmath>
+
+namespace ptcr {
+
+MeshId SceneDesc::add_mesh(MeshDesc m) {
+    meshes.push_back(std::move(m));
+    return static_cast<MeshId>(meshes.size() - 1);
+}
+MaterialId SceneDesc::add_material(MaterialDesc m) {
+    materials.push_back(std::move(m));
+    return static_cast<MaterialId>(materials.size() - 1);
+}
+int SceneDesc::add_object(ObjectDesc o) {
+    objects.push_back(std::move(o));
+    return static_cast<int>(objects.size() - 1);
+}
+CameraId SceneDesc::add_camera(CameraDesc c) {
+    cameras.push_back(std::move(c));
+    return static_cast<CameraId>(cameras.size() - 1);
+}
+
+double focal_length_for_vfov(double vfov_deg) {
+    constexpr double kSensorHeight = 0.024;
+    return 0.5 * kSensorHeight / std::tan(0.5 * vfov_deg * 3.14159265358979323846 / 180.0);
+}
+
+double effective_aperture_radius(const CameraDesc& c) {
+    if (c.fstop > 0.0) return focal_length_for_vfov(c.vfov_deg) / (2.0 * c.fstop);
+    return c.aperture_radius > 0.0 ? c.aperture_radius : 0.0;
+}
+
+}  // namespace ptcr

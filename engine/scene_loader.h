@@ -1,0 +1,19 @@
+#pragma once
+// Entry point for loading a scene from "builtin:NAME" or a file path.
+#include <optional>
+#include <string>
+
+#include "engine/diagnostics.h"
+#include "engine/scene_desc.h"
+
+namespace ptcr {
+
+struct LoadResult {
+    std::optional<SceneDesc> scene;  ///< empty when loading failed
+    Diagnostics diagnostics;         ///< errors (when failed), warnings and notes
+};
+
+/// Loads `spec`: "builtin:NAME" or a path to a scene file. Never throws, never exits.
+LoadResult load_scene(const std::string& spec);
+
+}  // namespace ptcr

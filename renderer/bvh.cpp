@@ -1,0 +1,144 @@
+#include "renderer/bvh.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ptcr {
+
+namespace {
+
+struct BuildPrim {
+    Aabb box;
+    Vec3 centroid;
+    uint32_t index;
+};
+
+struct Builder {
+    const BvhBuildOptions& opt;
+    std::vector<BuildPrim>& prims;
+    std::vector<BvhNode>& nodes;
+    int max_depth = 0;
+
+    // Builds the subtree over prims[begin, end) and returns its node index.
+    uint32_t build(uint32_t begin, uint32_t end, int depth) {
+        max_depth = std::max(max_depth, depth);
+        auto node_index = static_cast<uint32_t>(nodes.size());
+        nodes.push_back({});
+        Aabb box, cbox;
+        for (uint32_t i = begin; i < end; ++i) {
+            box.grow(prims[i].box);
+            cbox.grow(prims[i].centroid);
+        }
+        const uint32_t count = end - begin;
+        auto make_leaf = [&]() {
+            BvhNode& n = nodes[node_index];
+            n.lo = box.lo; n.hi = box.hi;
+            n.offset = begin;
+            n.count = static_cast<uint16_t>(count);
+            n.axis = 0;
+            return node_index;
+        };
+        // Stack depth in traversal is bounded by 64: past depth 60 leaves are forced.
+        if (count == 1 || depth >= 60) {
+            if (count <= 0xffff) return make_leaf();
+        }
+
+        // Binned SAH over the centroid bounds, on every axis.
+        int best_axis = -1, best_bin = -1;
+        float best_cost = kInfinity;
+        const int nb = std::max(2, opt.bins);
+        std::vector<Aabb> bin_box(nb);
+        std::vector<uint32_t> bin_count(nb);
+        std::vector<float> right_area(nb), right_count(nb);
+        for (int axis = 0; axis < 3; ++axis) {
+            float lo = cbox.lo[axis], hi = cbox.hi[axis];
+            if (!(hi > lo)) continue;  // all centroids equal on this axis
+            float scale = static_cast<float>(nb) / (hi - lo);
+            std::fill(bin_box.begin(), bin_box.end(), Aabb{});
+            std::fill(bin_count.begin(), bin_count.end(), 0u);
+            for (uint32_t i = begin; i < end; ++i) {
+                int b = std::min(nb - 1, static_cast<int>((prims[i].centroid[axis] - lo) * scale));
+                b = std::max(b, 0);
+                bin_box[b].grow(prims[i].box);
+                ++bin_count[b];
+            }
+            Aabb acc;
+            uint32_t cnt = 0;
+            for (int b = nb - 1; b > 0; --b) {
+                acc.grow(bin_box[b]);
+                cnt += bin_count[b];
+                right_area[b] = acc.area();
+                right_count[b] = static_cast<float>(cnt);
+            }
+            acc = Aabb{};
+            cnt = 0;
+            for (int b = 0; b < nb - 1; ++b) {
+                acc.grow(bin_box[b]);
+                cnt += bin_count[b];
+                if (cnt == 0 || right_count[b + 1] == 0) continue;
+                float cost = acc.area() * static_cast<float>(cnt) + right_area[b + 1] * right_count[b + 1];
+                if (cost < best_cost) { best_cost = cost; best_axis = axis; best_bin = b; }
+            }
+        }
+
+        float parent_area = box.area();
+        float leaf_cost = static_cast<float>(count);
+        float split_cost = opt.traversal_cost + (parent_area > 0 ? best_cost / parent_area : kInfinity);
+        uint32_t mid;
+        int axis;
+        if (best_axis >= 0 && (split_cost < leaf_cost || count > static_cast<uint32_t>(opt.max_leaf_size))) {
+            axis = best_axis;
+            float lo = cbox.lo[axis];
+            float scale = static_cast<float>(nb) / (cbox.hi[axis] - lo);
+            auto it = std::partition(prims.begin() + begin, prims.begin() + end, [&](const BuildPrim& p) {
+                int b = std::max(0, std::min(nb - 1, static_cast<int>((p.centroid[axis] - lo) * scale)));
+                return b <= best_bin;
+            });
+            mid = static_cast<uint32_t>(it - prims.begin());
+        } else if (count <= static_cast<uint32_t>(opt.max_leaf_size)) {
+            return make_leaf();
+        } else {
+            // Coincident centroids: split the range in half.
+            axis = cbox.longest_axis();
+            mid = begin + count / 2;
+        }
+        if (mid == begin || mid == end) mid = begin + count / 2;
+        build(begin, mid, depth + 1);
+        uint32_t second = build(mid, end, depth + 1);
+        BvhNode& n = nodes[node_index];
+        n.lo = box.lo; n.hi = box.hi;
+        n.offset = second;
+        n.count = 0;
+        n.axis = static_cast<uint8_t>(axis);
+        return node_index;
+    }
+};
+
+}  // namespace
+
+void Bvh::build(const std::vector<Aabb>& bounds, const BvhBuildOptions& options) {
+    nodes_.clear();
+    prim_order_.clear();
+    depth_ = 0;
+    std::vector<BuildPrim> prims;
+    prims.reserve(bounds.size());
+    for (size_t i = 0; i < bounds.size(); ++i) {
+        const Aabb& b = bounds[i];
+        if (b.empty() || !is_finite(b.lo) || !is_finite(b.hi)) continue;
+        prims.push_back({b, b.center(), static_cast<uint32_t>(i)});
+    }
+    if (prims.empty()) return;
+    nodes_.reserve(2 * prims.size());
+    Builder builder{options, prims, nodes_};
+    builder.build(0, static_cast<uint32_t>(prims.size()), 0);
+    depth_ = builder.max_depth;
+    prim_order_.resize(prims.size());
+    for (size_t i = 0; i < prims.size(); ++i) prim_order_[i] = prims[i].index;
+}
+
+Aabb Bvh::bounds() const {
+    if (nodes_.empty()) return {};
+    return {nodes_[0].lo, nodes_[0].hi};
+}
+
+}  // namespace ptcr

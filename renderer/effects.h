@@ -1,0 +1,42 @@
+#pragma once
+// The set of effects a scene calls for. The renderer records it when baking so that the
+// integrator can skip what is absent, and `ptcr info` / `--stats` can report it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ptcr {
+
+enum class Effect : uint32_t {
+    EmissiveGeometry = 1u << 0,
+    Background = 1u << 1,  ///< a non-black constant environment
+    DepthOfField = 1u << 2,
+    Spheres = 1u << 3,     ///< analytic spheres
+    ShadingNormals = 1u << 4,
+};
+
+class EffectSet {
+public:
+    void add(Effect e) { bits_ |= static_cast<uint32_t>(e); }
+    bool has(Effect e) const { return (bits_ & static_cast<uint32_t>(e)) != 0; }
+    uint32_t bits() const { return bits_; }
+    /// Stable lower-case names of the effects present, e.g. "emissive_geometry".
+    std::vector<std::string> names() const;
+
+private:
+    uint32_t bits_ = 0;
+};
+
+inline std::vector<std::string> EffectSet::names() const {
+    static const std::pair<Effect, const char*> kNames[] = {
+        {Effect::EmissiveGeometry, "emissive_geometry"}, {Effect::Background, "background"},
+        {Effect::DepthOfField, "depth_of_field"},       {Effect::Spheres, "analytic_spheres"},
+        {Effect::ShadingNormals, "shading_normals"},
+    };
+    std::vector<std::string> out;
+    for (const auto& [e, name] : kNames)
+        if (has(e)) out.emplace_back(name);
+    return out;
+}
+
+}  // namespace ptcr

@@ -1,0 +1,68 @@
+#pragma once
+// The accumulation film. Each pixel keeps double-precision sums of its samples and of their
+// squares, and its own sample count, so the mean stays exact over millions of samples and a
+// per-pixel variance is available for noise estimates.
+#include <cstdint>
+#include <vector>
+
+#include "engine/math.h"
+
+namespace ptcr {
+
+struct FilmPixel {
+    double sum[3] = {0, 0, 0};
+    double sum_sq[3] = {0, 0, 0};
+    double sum_lum_sq = 0;  ///< squares of the samples' luminance (channels are correlated)
+    uint64_t count = 0;
+};
+
+/// A copy of the film's state, safe to read while rendering goes on.
+struct FilmSnapshot {
+    int width = 0, height = 0;
+    std::vector<float> rgb;       ///< mean radiance, 3 floats per pixel, top row first
+    std::vector<float> variance;  ///< variance of the mean (luminance), 1 float per pixel
+    uint64_t min_spp = 0;         ///< the smallest per-pixel sample count
+    uint64_t passes = 0;
+    Vec3 pixel(int x, int y) const {
+        size_t i = 3 * (static_cast<size_t>(y) * width + x);
+        return {rgb[i], rgb[i + 1], rgb[i + 2]};
+    }
+};
+
+class Film {
+public:
+    Film() = default;
+    Film(int width, int height);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    void clear();
+
+    /// Adds one sample to pixel (x, y). Not thread-safe for the same pixel; different pixels
+    /// may be written concurrently.
+    void add_sample(int x, int y, const Vec3& radiance) {
+        FilmPixel& p = pixels_[static_cast<size_t>(y) * width_ + x];
+        for (int c = 0; c < 3; ++c) {
+            double v = radiance[c];
+            p.sum[c] += v;
+            p.sum_sq[c] += v * v;
+        }
+        double lum = 0.2126 * double(radiance.x) + 0.7152 * double(radiance.y) + 0.0722 * double(radiance.z);
+        p.sum_lum_sq += lum * lum;
+        ++p.count;
+    }
+
+    const FilmPixel& pixel(int x, int y) const { return pixels_[static_cast<size_t>(y) * width_ + x]; }
+    Vec3d mean(int x, int y) const;
+    /// Unbiased sample variance of one channel's samples, divided by n: the variance of the mean.
+    double variance_of_mean(int x, int y, int channel) const;
+
+    /// Fills `out` (resized as needed) with the current means and variances.
+    void snapshot(FilmSnapshot& out) const;
+
+private:
+    int width_ = 0, height_ = 0;
+    std::vector<FilmPixel> pixels_;
+};
+
+}  // namespace ptcr

@@ -1,0 +1,128 @@
+#include "renderer/lights.h"
+
+#include <cmath>
+
+#include "renderer/render_scene.h"
+#include "renderer/triangle.h"
+
+namespace ptcr {
+
+double Light::power() const {
+    return (two_sided ? 2.0 : 1.0) * M_PI * area * double(luminance(emission));
+}
+
+void LightSampler::build(const std::vector<Light>& lights) {
+    std::vector<double> w;
+    w.reserve(lights.size());
+    for (const Light& l : lights) w.push_back(l.power());
+    dist_ = Distribution1D(w);
+}
+
+Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
+    if (!light.two_sided && glm::dot(ng, w) <= 0.0f) return Vec3(0.0f);
+    return light.emission;
+}
+
+namespace {
+
+// Solid-angle pdf of a uniformly chosen point on a surface of `area` seen from `ref`.
+float area_to_solid_angle(float pdf_area, const Vec3& ref, const Vec3& p, const Vec3& ng) {
+    Vec3 d = p - ref;
+    float dist2 = glm::dot(d, d);
+    float cos_l = std::fabs(glm::dot(ng, d)) / std::sqrt(dist2);
+    if (!(cos_l > 0.0f) || !(dist2 > 0.0f)) return 0.0f;
+    return pdf_area * dist2 / cos_l;
+}
+
+// Cone sampling applies to round spheres seen from outside.
+bool use_cone(const SphereShape& s, const Vec3& ref) {
+    if (!s.is_round) return false;
+    double d2 = glm::dot(Vec3d(ref) - s.center, Vec3d(ref) - s.center);
+    return d2 > s.radius * s.radius * (1.0 + 1e-4);
+}
+
+float ellipsoid_area_pdf(const SphereShape& s, const Vec3d& p_object) {
+    double jac = s.area_jacobian_det * glm::length(s.normal_matrix * p_object);
+    return static_cast<float>(1.0 / (4.0 * M_PI * jac));
+}
+
+}  // namespace
+
+std::optional<LightSample> sample_light(const RenderScene& scene, const SurfacePoint& ref,
+                                        float u_choose, Vec2 u) {
+    const LightSampler& ls = scene.light_sampler();
+    if (ls.empty()) return std::nullopt;
+    size_t li = ls.sample(u_choose);
+    float pmf = ls.pmf(li);
+    const Light& light = scene.lights()[li];
+    LightSample s;
+    float pdf = 0.0f;
+    if (light.kind == LightKind::Triangle) {
+        const TriangleVerts& t = scene.triangle(light.index);
+        Vec2 b = sample_uniform_triangle(u);
+        TriangleHit h{0.0f, b.x, b.y, 1.0f - b.x - b.y};
+        s.point = triangle_point(h, t.p0, t.p1, t.p2);
+        pdf = area_to_solid_angle(static_cast<float>(1.0 / light.area), ref.p, s.point.p, s.point.ng);
+    } else {
+        const SphereShape& sph = scene.sphere(light.index);
+        if (use_cone(sph, ref.p)) {
+            // Uniform over the cone of directions that the sphere subtends (pbrt-v4).
+            Vec3d pc = sph.center;
+            Vec3d pr(ref.p);
+            double dc = glm::length(pr - pc);
+            double sin_max = sph.radius / dc, sin2_max = sin_max * sin_max;
+            double cos_max = std::sqrt(std::fmax(0.0, 1.0 - sin2_max));
+            double one_minus_cos_max = 1.0 - cos_max;
+            double cos_t = (cos_max - 1.0) * double(u.x) + 1.0;
+            double sin2_t = 1.0 - cos_t * cos_t;
+            if (sin2_max < 0.00068523) {  // small angles: Taylor expansion keeps precision
+                sin2_t = sin2_max * double(u.x);
+                cos_t = std::sqrt(1.0 - sin2_t);
+                one_minus_cos_max = sin2_max / 2.0;
+            }
+            double cos_a = sin2_t / sin_max + cos_t * std::sqrt(std::fmax(0.0, 1.0 - sin2_t / sin2_max));
+            double sin_a = std::sqrt(std::fmax(0.0, 1.0 - cos_a * cos_a));
+            double phi = 2.0 * M_PI * double(u.y);
+            Vec3 wz = Vec3(glm::normalize(pc - pr));
+            Frame f = Frame::from_z(wz);
+            Vec3 w_local(static_cast<float>(sin_a * std::cos(phi)), static_cast<float>(sin_a * std::sin(phi)),
+                         static_cast<float>(cos_a));
+            Vec3d n_world = Vec3d(-f.from_local(w_local));  // outward normal at the point
+            Vec3d p_obj = glm::normalize(transform_vector(sph.object_from_world, n_world * sph.radius));
+            s.point = sphere_point(sph, p_obj);
+            pdf = static_cast<float>(1.0 / (2.0 * M_PI * one_minus_cos_max));
+        } else {
+            Vec3 d = sample_uniform_sphere(u);
+            Vec3d p_obj = glm::normalize(Vec3d(d));
+            s.point = sphere_point(sph, p_obj);
+            pdf = area_to_solid_angle(ellipsoid_area_pdf(sph, p_obj), ref.p, s.point.p, s.point.ng);
+        }
+    }
+    Vec3 d = s.point.p - ref.p;
+    float len = glm::length(d);
+    if (!(pdf > 0.0f) || !std::isfinite(pdf) || !(len > 0.0f)) return std::nullopt;
+    s.wi = d / len;
+    s.le = light_emitted(light, s.point.ng, -s.wi);
+    s.pdf = pdf * pmf;
+    return s;
+}
+
+float light_pdf(const RenderScene& scene, uint32_t li, const Vec3& ref_p, const Vec3& p_light,
+                const Vec3& ng_light) {
+    const Light& light = scene.lights()[li];
+    float pmf = scene.light_sampler().pmf(li);
+    if (light.kind == LightKind::Triangle)
+        return pmf * area_to_solid_angle(static_cast<float>(1.0 / light.area), ref_p, p_light, ng_light);
+    const SphereShape& sph = scene.sphere(light.index);
+    if (use_cone(sph, ref_p)) {
+        double dc = glm::length(Vec3d(ref_p) - sph.center);
+        double sin2_max = (sph.radius / dc) * (sph.radius / dc);
+        double cos_max = std::sqrt(std::fmax(0.0, 1.0 - sin2_max));
+        double one_minus = sin2_max < 0.00068523 ? sin2_max / 2.0 : 1.0 - cos_max;
+        return pmf * static_cast<float>(1.0 / (2.0 * M_PI * one_minus));
+    }
+    Vec3d p_obj = glm::normalize(transform_point(sph.object_from_world, Vec3d(p_light)));
+    return pmf * area_to_solid_angle(ellipsoid_area_pdf(sph, p_obj), ref_p, p_light, ng_light);
+}
+
+}  // namespace ptcr

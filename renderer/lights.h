@@ -1,0 +1,59 @@
+#pragma once
+// Emitters and their sampling. Emissive triangles and spheres are area lights, chosen with
+// probability proportional to their power.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "engine/math.h"
+#include "renderer/ray.h"
+#include "renderer/sampling.h"
+
+namespace ptcr {
+
+class RenderScene;
+
+enum class LightKind : uint8_t { Triangle, Sphere };
+
+struct Light {
+    LightKind kind = LightKind::Triangle;
+    uint32_t index = 0;  ///< triangle or sphere index in the render scene
+    uint32_t prim = 0;   ///< primitive id in the render scene
+    Vec3 emission{0.0f};
+    bool two_sided = false;
+    double area = 0.0;
+    double power() const;
+};
+
+/// A light sample as seen from a reference point.
+struct LightSample {
+    Vec3 le;            ///< emitted radiance towards the reference point
+    Vec3 wi;            ///< unit direction from the reference point to the light point
+    float pdf;          ///< solid-angle density, including the probability of choosing the light
+    SurfacePoint point; ///< the point on the light (for the shadow ray)
+};
+
+class LightSampler {
+public:
+    void build(const std::vector<Light>& lights);
+    bool empty() const { return dist_.empty(); }
+    size_t sample(float u) const { return dist_.sample(u); }
+    float pmf(size_t light) const { return dist_.pmf(light); }
+
+private:
+    Distribution1D dist_;
+};
+
+/// Emitted radiance leaving the light's surface point with geometric normal `ng` towards `w`.
+Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w);
+
+/// Samples a point on one light (chosen by power) as seen from `ref`.
+std::optional<LightSample> sample_light(const RenderScene& scene, const SurfacePoint& ref,
+                                        float u_choose, Vec2 u);
+
+/// Solid-angle density with which sample_light would have produced the light point `p_light`
+/// (geometric normal `ng_light`) on light `light` from `ref_p`; includes the selection pmf.
+float light_pdf(const RenderScene& scene, uint32_t light, const Vec3& ref_p, const Vec3& p_light,
+                const Vec3& ng_light);
+
+}  // namespace ptcr

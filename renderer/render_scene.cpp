@@ -1,0 +1,268 @@
+#include "renderer/render_scene.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/mesh_shapes.h"
+#include "renderer/triangle.h"
+
+namespace ptcr {
+
+namespace {
+
+Vec3 sanitize_color(const Vec3& c, float hi) {
+    Vec3 r;
+    for (int i = 0; i < 3; ++i) r[i] = std::isfinite(c[i]) ? glm::clamp(c[i], 0.0f, hi) : 0.0f;
+    return r;
+}
+
+}  // namespace
+
+std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, const BakeOptions& opt,
+                                                     Diagnostics& diag) {
+    auto scene = std::make_shared<RenderScene>();
+    RenderScene& s = *scene;
+    const FileLoc loc{desc.name, 0};
+
+    // Materials: index 0 is the default grey; scene materials follow.
+    s.materials_.push_back(Material{});
+    for (const MaterialDesc& m : desc.materials) {
+        Material bm;
+        bm.base_color = sanitize_color(m.base_color, 1.0f);
+        bm.emission = sanitize_color(m.emission, 1e30f);
+        bm.two_sided_emission = m.two_sided_emission;
+        if (bm.base_color != m.base_color)
+            diag.warning(loc, "material '" + m.name + "': base colour clamped to [0,1]");
+        s.materials_.push_back(bm);
+    }
+    auto material_index = [&](MaterialId id) -> int32_t {
+        return (id >= 0 && static_cast<size_t>(id) < desc.materials.size()) ? id + 1 : 0;
+    };
+
+    const MeshDesc quad = make_quad_mesh();
+    const MeshDesc box = make_box_mesh();
+    std::vector<PrimInfo> sphere_info;
+
+    for (size_t oi = 0; oi < desc.objects.size(); ++oi) {
+        const ObjectDesc& o = desc.objects[oi];
+        if (!o.visible) continue;
+        const std::string what = "object '" + o.name + "'";
+        bool finite = true;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) finite = finite && std::isfinite(o.transform[c][r]);
+        if (!finite) {
+            diag.warning(loc, what + ": non-finite transform, skipped");
+            continue;
+        }
+        if (o.material >= 0 && static_cast<size_t>(o.material) >= desc.materials.size())
+            diag.warning(loc, what + ": material index out of range, using the default material");
+        PrimInfo info;
+        info.material = material_index(o.material);
+        info.object = static_cast<int32_t>(oi);
+
+        if (o.shape == ShapeKind::Sphere) {
+            SphereShape sh = SphereShape::from_transform(o.transform);
+            if (!(sh.area_jacobian_det > 0.0) || !std::isfinite(sh.area_jacobian_det)) {
+                diag.warning(loc, what + ": degenerate sphere transform, skipped");
+                continue;
+            }
+            s.spheres_.push_back(sh);
+            sphere_info.push_back(info);
+            continue;
+        }
+        const MeshDesc* mesh = nullptr;
+        if (o.shape == ShapeKind::Quad) mesh = &quad;
+        else if (o.shape == ShapeKind::Box) mesh = &box;
+        else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) mesh = &desc.meshes[o.mesh];
+        if (!mesh) {
+            diag.warning(loc, what + ": mesh index out of range, skipped");
+            continue;
+        }
+        const Mat4d& m = o.transform;
+        const Mat3d nm = glm::transpose(glm::inverse(Mat3d(m)));
+        const bool flips = glm::determinant(Mat3d(m)) < 0.0;
+        const bool has_n = mesh->normals.size() == mesh->positions.size();
+        const bool has_uv = mesh->uvs.size() == mesh->positions.size();
+        if (has_n) s.effects_.add(Effect::ShadingNormals);
+        std::vector<Vec3> world(mesh->positions.size());
+        for (size_t i = 0; i < world.size(); ++i) world[i] = Vec3(transform_point(m, Vec3d(mesh->positions[i])));
+        auto base = static_cast<uint32_t>(s.shading_normals_.size());
+        if (has_n || has_uv) {
+            for (size_t i = 0; i < world.size(); ++i) {
+                Vec3 n = has_n ? Vec3(glm::normalize(nm * Vec3d(mesh->normals[i]))) : Vec3(0.0f);
+                if (!is_finite(n)) n = Vec3(0.0f);
+                s.shading_normals_.push_back(n);
+                s.shading_uvs_.push_back(has_uv ? mesh->uvs[i] : Vec2(0.0f));
+            }
+        }
+        size_t bad = 0;
+        for (size_t t = 0; t + 2 < mesh->indices.size(); t += 3) {
+            uint32_t i0 = mesh->indices[t], i1 = mesh->indices[t + 1], i2 = mesh->indices[t + 2];
+            if (i0 >= world.size() || i1 >= world.size() || i2 >= world.size()) { ++bad; continue; }
+            if (flips) std::swap(i1, i2);  // keep the authored facing under mirror transforms
+            TriangleVerts tv{world[i0], world[i1], world[i2]};
+            if (!is_finite(tv.p0) || !is_finite(tv.p1) || !is_finite(tv.p2)) { ++bad; continue; }
+            if (has_n) {
+                // The authored normals define the outside: wind the triangle to agree with them
+                // so the geometric normal (used for one-sided emission) faces the same way.
+                Vec3 fn = glm::cross(tv.p1 - tv.p0, tv.p2 - tv.p0);
+                Vec3 an = s.shading_normals_[base + i0] + s.shading_normals_[base + i1] +
+                          s.shading_normals_[base + i2];
+                if (glm::dot(fn, an) < 0.0f) { std::swap(i1, i2); std::swap(tv.p1, tv.p2); }
+            }
+            PrimInfo ti = info;
+            if (has_n || has_uv) {
+                ti.v[0] = base + i0; ti.v[1] = base + i1; ti.v[2] = base + i2;
+            }
+            s.tris_.push_back(tv);
+            s.info_.push_back(ti);
+        }
+        if (bad) diag.warning(loc, what + ": " + std::to_string(bad) + " triangles with bad indices or non-finite positions skipped");
+    }
+    s.info_.insert(s.info_.end(), sphere_info.begin(), sphere_info.end());
+    if (!s.spheres_.empty()) s.effects_.add(Effect::Spheres);
+
+    // Lights: every primitive with an emissive material.
+    const auto ntri = static_cast<uint32_t>(s.tris_.size());
+    for (uint32_t p = 0; p < s.info_.size(); ++p) {
+        const Material& mat = s.materials_[static_cast<size_t>(s.info_[p].material)];
+        if (!mat.is_emissive()) continue;
+        Light l;
+        l.prim = p;
+        l.emission = mat.emission;
+        l.two_sided = mat.two_sided_emission;
+        if (p < ntri) {
+            const TriangleVerts& t = s.tris_[p];
+            l.kind = LightKind::Triangle;
+            l.index = p;
+            l.area = 0.5 * glm::length(glm::cross(Vec3d(t.p1) - Vec3d(t.p0), Vec3d(t.p2) - Vec3d(t.p0)));
+        } else {
+            l.kind = LightKind::Sphere;
+            l.index = p - ntri;
+            l.area = s.spheres_[l.index].surface_area();
+            l.two_sided = false;  // the inside of a sphere is not lit by this light
+        }
+        if (!(l.area > 0.0)) continue;
+        s.info_[p].light = static_cast<int32_t>(s.lights_.size());
+        s.lights_.push_back(l);
+    }
+    s.light_sampler_.build(s.lights_);
+    if (!s.lights_.empty()) s.effects_.add(Effect::EmissiveGeometry);
+
+    s.background_ = sanitize_color(opt.background_override.value_or(desc.background.color), 1e30f);
+    if (max_component(s.background_) > 0.0f) s.effects_.add(Effect::Background);
+
+    // One BVH over triangles, then spheres.
+    std::vector<Aabb> bounds;
+    bounds.reserve(s.info_.size());
+    for (const TriangleVerts& t : s.tris_) {
+        Aabb b;
+        b.grow(t.p0); b.grow(t.p1); b.grow(t.p2);
+        bounds.push_back(b);
+    }
+    for (const SphereShape& sh : s.spheres_) bounds.push_back(sh.bounds());
+    for (const Aabb& b : bounds) s.bounds_.grow(b);
+    auto t0 = std::chrono::steady_clock::now();
+    s.bvh_.build(bounds);
+    s.bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.use_bvh_ = opt.use_bvh;
+    return scene;
+}
+
+float RenderScene::intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const {
+    const auto ntri = static_cast<uint32_t>(tris_.size());
+    if (prim < ntri) {
+        const TriangleVerts& t = tris_[prim];
+        auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2);
+        if (!h) return kInfinity;
+        if (hit) *hit = PrimHit{h->t, prim, h->b1, h->b2, Vec3d(0.0)};
+        return h->t;
+    }
+    auto h = intersect_sphere(spheres_[prim - ntri], ray, t_max);
+    if (!h) return kInfinity;
+    if (hit) *hit = PrimHit{h->t, prim, 0.0f, 0.0f, h->p_object};
+    return h->t;
+}
+
+namespace {
+// Primitive tests want unit directions (see intersect_triangle); t is rescaled to the caller's.
+struct UnitRay {
+    Ray ray;
+    float scale;  // |caller's d|: t_unit = t * scale
+};
+UnitRay to_unit(const Ray& r) {
+    float len = glm::length(r.d);
+    if (!(len > 0.0f) || !std::isfinite(len)) return {r, 1.0f};
+    return {{r.o, r.d / len}, len};
+}
+}  // namespace
+
+std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, float t_max) const {
+    const auto [ray, scale] = to_unit(caller_ray);
+    t_max *= scale;
+    PrimHit best{kInfinity, 0, 0, 0, Vec3d(0.0)};
+    bool found = false;
+    auto test = [&](uint32_t prim, float tm) {
+        PrimHit h;
+        float t = intersect_prim(prim, ray, tm, &h);
+        if (t < tm) { best = h; found = true; }
+        return t;
+    };
+    if (use_bvh_) {
+        bvh_.traverse(ray, t_max, test);
+    } else {
+        for (uint32_t p = 0; p < info_.size(); ++p) {
+            float t = test(p, t_max);
+            if (t < t_max) t_max = t;
+        }
+    }
+    if (!found) return std::nullopt;
+    SurfaceInteraction si = make_interaction(best, ray);
+    si.t = best.t / scale;
+    return si;
+}
+
+bool RenderScene::occluded(const Ray& caller_ray, float t_max) const {
+    const auto [ray, scale] = to_unit(caller_ray);
+    t_max *= scale;
+    auto test = [&](uint32_t prim, float tm) { return intersect_prim(prim, ray, tm, nullptr) < tm; };
+    if (use_bvh_) return bvh_.traverse_any(ray, t_max, test);
+    for (uint32_t p = 0; p < info_.size(); ++p)
+        if (test(p, t_max)) return true;
+    return false;
+}
+
+SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ray) const {
+    SurfaceInteraction si;
+    si.t = h.t;
+    si.prim = h.prim;
+    si.info = &info_[h.prim];
+    const auto ntri = static_cast<uint32_t>(tris_.size());
+    if (h.prim < ntri) {
+        const TriangleVerts& t = tris_[h.prim];
+        TriangleHit th{h.t, 1.0f - h.b1 - h.b2, h.b1, h.b2};
+        si.sp = triangle_point(th, t.p0, t.p1, t.p2);
+        si.ns = si.sp.ng;
+        const PrimInfo& pi = *si.info;
+        if (pi.v[0] != ~0u) {
+            Vec3 n = th.b0 * shading_normals_[pi.v[0]] + th.b1 * shading_normals_[pi.v[1]] +
+                     th.b2 * shading_normals_[pi.v[2]];
+            float len = glm::length(n);
+            if (len > 0.0f && std::isfinite(len)) {
+                si.ns = n / len;
+            }
+            si.uv = th.b0 * shading_uvs_[pi.v[0]] + th.b1 * shading_uvs_[pi.v[1]] + th.b2 * shading_uvs_[pi.v[2]];
+        } else {
+            si.uv = {h.b1, h.b2};
+        }
+    } else {
+        const SphereShape& sh = spheres_[h.prim - ntri];
+        si.sp = sphere_point(sh, h.p_object);
+        si.ns = si.sp.ng;
+        si.uv = sphere_uv(h.p_object);
+    }
+    (void)ray;
+    return si;
+}
+
+}  // namespace ptcr

@@ -1,0 +1,98 @@
+#pragma once
+// The baked, read-only render scene: world-space geometry, one BVH over all primitives,
+// materials, lights and the camera set. Built once from a SceneDesc; shared between threads.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/diagnostics.h"
+#include "engine/scene_desc.h"
+#include "renderer/bvh.h"
+#include "renderer/effects.h"
+#include "renderer/lights.h"
+#include "renderer/material.h"
+#include "renderer/sphere.h"
+
+namespace ptcr {
+
+struct TriangleVerts {
+    Vec3 p0, p1, p2;
+};
+
+struct PrimInfo {
+    int32_t material = 0;
+    int32_t light = -1;   ///< index into lights, or -1
+    int32_t object = -1;  ///< index of the SceneDesc object it came from
+    uint32_t v[3] = {~0u, ~0u, ~0u};  ///< triangles: indices into shading arrays (~0u = none)
+};
+
+/// Everything known about a ray's closest hit, in world space.
+struct SurfaceInteraction {
+    SurfacePoint sp;   ///< point, error bound, geometric normal (as authored, not flipped)
+    Vec3 ns{0.0f};     ///< shading normal, on the same side as sp.ng
+    Vec2 uv{0.0f};
+    float t = 0.0f;
+    uint32_t prim = 0;
+    const PrimInfo* info = nullptr;
+};
+
+/// Options that change how a scene is baked (not what it contains).
+struct BakeOptions {
+    std::optional<Vec3> background_override;  ///< replaces the scene's background
+    bool use_bvh = true;  ///< false: brute-force every primitive (to show what the BVH buys)
+};
+
+class RenderScene {
+public:
+    /// Bakes `desc`. Problems (bad indices, non-finite data) go to `diag`; offending pieces are
+    /// skipped. Never throws.
+    static std::shared_ptr<const RenderScene> bake(const SceneDesc& desc, const BakeOptions& opt,
+                                                   Diagnostics& diag);
+
+    /// Closest hit over t in (0, t_max).
+    std::optional<SurfaceInteraction> intersect(const Ray& ray, float t_max = kInfinity) const;
+    /// True if anything is hit over t in (0, t_max).
+    bool occluded(const Ray& ray, float t_max) const;
+
+    const Material& material(int32_t id) const { return materials_[static_cast<size_t>(id)]; }
+    const std::vector<Light>& lights() const { return lights_; }
+    const LightSampler& light_sampler() const { return light_sampler_; }
+    const Vec3& background() const { return background_; }
+    const EffectSet& effects() const { return effects_; }
+    const Aabb& bounds() const { return bounds_; }
+    const Bvh& bvh() const { return bvh_; }
+    size_t triangle_count() const { return tris_.size(); }
+    size_t sphere_count() const { return spheres_.size(); }
+    const TriangleVerts& triangle(size_t i) const { return tris_[i]; }
+    const SphereShape& sphere(size_t i) const { return spheres_[i]; }
+    const PrimInfo& prim_info(uint32_t prim) const { return info_[prim]; }
+    double bvh_build_seconds() const { return bvh_build_seconds_; }
+
+private:
+    struct PrimHit {
+        float t;
+        uint32_t prim;
+        float b1, b2;     // triangles
+        Vec3d p_object;   // spheres
+    };
+    float intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const;
+    SurfaceInteraction make_interaction(const PrimHit& h, const Ray& ray) const;
+
+    std::vector<TriangleVerts> tris_;
+    std::vector<SphereShape> spheres_;
+    std::vector<PrimInfo> info_;  ///< triangles first, then spheres
+    std::vector<Vec3> shading_normals_;
+    std::vector<Vec2> shading_uvs_;
+    std::vector<Material> materials_;
+    std::vector<Light> lights_;
+    LightSampler light_sampler_;
+    Bvh bvh_;
+    bool use_bvh_ = true;
+    Vec3 background_{0.0f};
+    EffectSet effects_;
+    Aabb bounds_;
+    double bvh_build_seconds_ = 0.0;
+};
+
+}  // namespace ptcr

@@ -1,0 +1,152 @@
+#include "renderer/render_session.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ptcr {
+
+RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Camera& camera,
+                             RenderSettings settings)
+    : scene_(std::move(scene)), camera_(camera), settings_(settings),
+      film_(settings.width, settings.height) {
+    settings_.tile_size = std::max(1, settings_.tile_size);
+    settings_.max_pass_spp = std::max(1u, settings_.max_pass_spp);
+}
+
+RenderSession::~RenderSession() {
+    cancel();
+    wait();
+}
+
+void RenderSession::start() {
+    if (running_.load() || thread_.joinable()) return;
+    cancel_ = false;
+    running_ = true;
+    t_start_ = std::chrono::steady_clock::now();
+    thread_ = std::thread([this] { render_loop(); });
+}
+
+void RenderSession::cancel() { cancel_ = true; }
+
+void RenderSession::wait() {
+    if (thread_.joinable()) thread_.join();
+}
+
+FilmSnapshot RenderSession::snapshot() const {
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    return published_;
+}
+
+RenderProgress RenderSession::progress() const {
+    RenderProgress p;
+    p.spp_done = spp_done_.load();
+    p.passes = passes_.load();
+    p.pixel_samples = pixel_samples_.load();
+    p.rays = rays_.load();
+    p.invalid_samples = invalid_.load();
+    p.finished = finished_.load();
+    p.cancelled = cancel_.load() && !p.finished;
+    if (running_.load())
+        p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
+    else
+        p.seconds = seconds_.load();
+    return p;
+}
+
+std::vector<InvalidSample> RenderSession::invalid_samples() const {
+    std::lock_guard<std::mutex> lock(invalid_mutex_);
+    return invalid_list_;
+}
+
+void RenderSession::publish() {
+    FilmSnapshot s;
+    film_.snapshot(s);
+    s.passes = passes_.load();
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    published_ = std::move(s);
+}
+
+void RenderSession::render_loop() {
+    using clock = std::chrono::steady_clock;
+    uint64_t done = 0;
+    uint64_t pass_spp = 1;
+    double seconds_per_spp = 0.0;
+    const uint64_t target = settings_.spp;
+    const double time_limit = settings_.time_limit;
+    while (!cancel_.load()) {
+        if (target > 0 && done >= target) break;
+        double elapsed = std::chrono::duration<double>(clock::now() - t_start_).count();
+        if (time_limit > 0.0 && elapsed >= time_limit) break;
+        uint64_t n = pass_spp;
+        if (target > 0) n = std::min(n, target - done);
+        // Size the pass to end near the time limit, from the measured cost per sample.
+        if (time_limit > 0.0 && seconds_per_spp > 0.0) {
+            double fit = std::floor((time_limit - elapsed) / seconds_per_spp);
+            n = std::max<uint64_t>(1, std::min<uint64_t>(n, static_cast<uint64_t>(std::max(1.0, fit))));
+        }
+        auto t0 = clock::now();
+        render_pass(done, done + n);
+        if (cancel_.load()) break;  // a partial pass is not published as complete
+        double dt = std::chrono::duration<double>(clock::now() - t0).count();
+        seconds_per_spp = dt / static_cast<double>(n);
+        done += n;
+        spp_done_ = done;
+        ++passes_;
+        publish();
+        pass_spp = std::min<uint64_t>(2 * pass_spp, settings_.max_pass_spp);
+    }
+    finished_ = !cancel_.load();
+    seconds_ = std::chrono::duration<double>(clock::now() - t_start_).count();
+    running_ = false;
+}
+
+void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
+    const int w = settings_.width, h = settings_.height, ts = settings_.tile_size;
+    const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
+    const int n_tiles = tiles_x * tiles_y;
+    const int threads = settings_.threads > 0 ? settings_.threads : omp_get_num_procs();
+    const PathIntegrator integrator(*scene_, settings_.integrator);
+
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int tile = 0; tile < n_tiles; ++tile) {
+        if (cancel_.load(std::memory_order_relaxed)) continue;
+        IndependentSampler sampler(settings_.seed);
+        TraceCounters counters;
+        uint64_t samples_total = 0, invalid_total = 0;
+        const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;
+        const int x1 = std::min(x0 + ts, w), y1 = std::min(y0 + ts, h);
+        for (int y = y0; y < y1; ++y) {
+            if (cancel_.load(std::memory_order_relaxed)) break;
+            for (int x = x0; x < x1; ++x) {
+                const uint64_t pixel_index = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
+                for (uint64_t s = spp_begin; s < spp_end; ++s) {
+                    sampler.start(pixel_index, s, 0);
+                    Vec2 u_pix = sampler.get2d();
+                    Vec2 u_lens = sampler.get2d();
+                    Ray ray = camera_.generate_ray(static_cast<float>(x) + u_pix.x,
+                                                   static_cast<float>(y) + u_pix.y, u_lens);
+                    sampler.set_dimension(PathIntegrator::kFirstDimension);
+                    Vec3 L = integrator.li(ray, sampler, counters);
+                    if (!is_finite(L)) {
+                        ++invalid_total;
+                        {
+                            std::lock_guard<std::mutex> lock(invalid_mutex_);
+                            if (invalid_list_.size() < 16) invalid_list_.push_back({x, y, s});
+                        }
+                        L = Vec3(0.0f);  // counted and reported, recorded as black
+                    }
+                    film_.add_sample(x, y, L);
+                }
+                samples_total += spp_end - spp_begin;
+            }
+        }
+        // Progress is visible per tile, not only per pass.
+        rays_.fetch_add(counters.rays, std::memory_order_relaxed);
+        pixel_samples_.fetch_add(samples_total, std::memory_order_relaxed);
+        invalid_.fetch_add(invalid_total, std::memory_order_relaxed);
+    }
+}
+
+}  // namespace ptcr

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian/Ubuntu packages PTCR builds and tests with, only those that are missing.
+# Uses sudo when not root. Set PTCR_NO_INSTALL=1 to skip.
+set -euo pipefail
+[ "${PTCR_NO_INSTALL:-0}" = "1" ] && exit 0
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libglm-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyexr-dev catch2
+  libglfw3-dev libepoxy-dev libimgui-dev libtinygltf-dev libtinyobjloader-dev
+  xvfb xauth
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+if ! command -v apt-get >/dev/null; then
+  echo "error: missing packages (${missing[*]}) and no apt-get; install them by hand" >&2
+  exit 1
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null; then SUDO="sudo"; else
+    echo "error: need root or sudo to install: ${missing[*]}" >&2; exit 1
+  fi
+fi
+echo "installing: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,49 @@
+include(Catch)
+
+# Fast suite: runs in the default `ctest` (and CI). Tag slow cases [slow] and put them in
+# ptcr_slow_tests, which carries the ctest label "slow" (excluded by scripts/test.sh).
+add_executable(ptcr_tests
+  main.cpp
+  test_bvh.cpp
+  test_geometry.cpp
+  test_sampling.cpp
+  test_film.cpp
+  test_render.cpp
+  test_image_io.cpp
+  test_scene.cpp
+)
+target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
+catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
+
+# Command-line contract: exit codes and messages of the real binary.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(ptcr_bin $<TARGET_FILE:ptcr>)
+function(ptcr_cli_test name code pattern)
+  add_test(NAME cli.${name} COMMAND bash ${expect} ${code} "${pattern}" ${ptcr_bin} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
+endfunction()
+ptcr_cli_test(help 0 "render" --help)
+ptcr_cli_test(version 0 "ptcr [0-9]" --version)
+ptcr_cli_test(render_help 0 "--spp" render --help)
+ptcr_cli_test(scenes 0 "builtin:cornell" scenes)
+ptcr_cli_test(info 0 "emissive_geometry" info builtin:cornell)
+ptcr_cli_test(info_json 0 "\"triangles\": 36" info --json builtin:cornell)
+ptcr_cli_test(missing_file 1 "error: .*no-such-scene.json: no such file" render no-such-scene.json -q)
+ptcr_cli_test(unknown_builtin 1 "error: builtin:nope: unknown built-in scene" render builtin:nope -q)
+ptcr_cli_test(directory 1 "error: .*: is a directory" render ${CMAKE_CURRENT_SOURCE_DIR} -q)
+ptcr_cli_test(bad_spp_text 2 "spp" render builtin:cornell --spp abc)
+ptcr_cli_test(bad_spp_zero 2 "--spp must be" render builtin:cornell --spp 0)
+ptcr_cli_test(bad_spp_negative 2 "spp" render builtin:cornell --spp -4)
+ptcr_cli_test(bad_width 2 "--width" render builtin:cornell --width 12px)
+ptcr_cli_test(huge_width 2 "--width and --height" render builtin:cornell --width 100000)
+ptcr_cli_test(bad_time 2 "--time" render builtin:cornell --time nan)
+ptcr_cli_test(bad_background 2 "--background" render builtin:cornell --background 1,x,1)
+ptcr_cli_test(bad_background_count 2 "--background" render builtin:cornell --background 1,1)
+ptcr_cli_test(bad_camera 2 "no camera 'nope'" render builtin:cornell --camera nope)
+ptcr_cli_test(bad_output_ext 2 "unknown output format" render builtin:cornell -o out.bmp)
+ptcr_cli_test(unknown_option 2 "--frobnicate" render builtin:cornell --frobnicate)
+ptcr_cli_test(unknown_command 2 "frobnicate" frobnicate)
+ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin:cornell --spp 1 --width 8 -q -o /nonexistent-dir/x.png)
+# A real render through the CLI, all three formats, with statistics.
+add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
+set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")

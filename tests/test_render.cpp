@@ -1,0 +1,186 @@
+// Whole-renderer tests on analytic scenes: furnaces, light leaks, determinism, cancellation.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <thread>
+
+#include "engine/builtin_scenes.h"
+#include "engine/mesh_shapes.h"
+#include "renderer/render_scene.h"
+#include "renderer/render_session.h"
+
+using namespace ptcr;
+
+namespace {
+
+FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
+                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64) {
+    Diagnostics d;
+    auto scene = RenderScene::bake(desc, bake, d);
+    REQUIRE_FALSE(d.has_errors());
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    rs.spp = spp;
+    rs.threads = threads;
+    rs.seed = seed;
+    rs.max_pass_spp = max_pass;
+    Camera cam(desc.cameras.at(0), w, h);
+    RenderSession session(scene, cam, rs);
+    session.run();
+    REQUIRE(session.progress().invalid_samples == 0);
+    return session.snapshot();
+}
+
+}  // namespace
+
+TEST_CASE("White furnace: albedo 1 under a uniform environment of 1 renders exactly 1", "[render][furnace]") {
+    FilmSnapshot s = render(make_furnace_scene(1.0f), 32, 32, 16);
+    REQUIRE(s.min_spp == 16);
+    for (size_t i = 0; i < s.rgb.size(); ++i) REQUIRE(std::fabs(s.rgb[i] - 1.0f) < 1e-5f);
+}
+
+TEST_CASE("Furnace through --background: albedo 0.5 gives 0.5 on the sphere", "[render][furnace]") {
+    SceneDesc desc = make_furnace_scene(0.5f);
+    desc.background.color = Vec3(0.0f);  // the override below must supply the environment
+    BakeOptions bake;
+    bake.background_override = Vec3(1.0f);
+    const int W = 48;
+    FilmSnapshot s = render(desc, W, W, 64, 0, bake);
+    // Pixels whose whole footprint is on the sphere: within the disc of the sphere's image.
+    // Sphere radius 1 at distance 4, vfov 30: angular radius asin(1/4) = 14.48 deg.
+    double sum = 0, sum_var = 0;
+    int n = 0;
+    const double tan_half = std::tan(15.0 * M_PI / 180), r_img = std::tan(std::asin(0.25));
+    for (int y = 0; y < W; ++y)
+        for (int x = 0; x < W; ++x) {
+            double sx = ((x + 0.5) / W * 2 - 1) * tan_half, sy = ((y + 0.5) / W * 2 - 1) * tan_half;
+            double r = std::sqrt(sx * sx + sy * sy);
+            if (r < 0.9 * r_img) {
+                sum += double(s.pixel(x, y).x);
+                sum_var += double(s.variance[static_cast<size_t>(y) * W + x]);
+                ++n;
+            } else if (r > 1.1 * r_img) {
+                REQUIRE(s.pixel(x, y).x == 1.0f);  // background seen directly
+            }
+        }
+    REQUIRE(n > 200);
+    double mean = sum / n, sigma = std::sqrt(sum_var) / n;
+    INFO("mean " << mean << " sigma " << sigma);
+    CHECK(std::fabs(mean - 0.5) < 4 * sigma + 1e-4);
+    CHECK(sigma < 0.01);
+}
+
+TEST_CASE("Light leaks: a closed box lit only from outside is exactly black inside", "[render][leak]") {
+    // Offset 1e4 with scale 1e2: far from the origin. (With geometry much smaller than its
+    // distance from the origin, e.g. scale 1 at 1e4, hit points at inner corners can round
+    // onto the adjacent wall's plane; see docs/robustness.md.)
+    const std::pair<double, double> configs[] = {{1.0, 0.0}, {1e-4, 0.0}, {1e4, 0.0}, {1e2, 1e4}, {1e-2, 1.0}};
+    for (auto [scale, offset] : configs) {
+        {
+            SceneDesc s;
+            MaterialId white = s.add_material({"white", Vec3(0.9f), Vec3(0.0f), false});
+            MaterialId light = s.add_material({"light", Vec3(0.5f), Vec3(50.0f), true});
+            Vec3d o(offset, 0, 0);
+            ObjectDesc box;  // closed box of zero-thickness walls
+            box.shape = ShapeKind::Box;
+            box.material = white;
+            box.transform = translation_matrix(o) * scale_matrix(Vec3d(scale));
+            s.add_object(box);
+            // Emitters hugging the outside of the walls, and a bright environment.
+            ObjectDesc lamp;
+            lamp.shape = ShapeKind::Quad;
+            lamp.material = light;
+            lamp.transform = translation_matrix(o + Vec3d(0, 1.0001 * scale, 0)) * scale_matrix(Vec3d(scale));
+            s.add_object(lamp);
+            ObjectDesc ball;
+            ball.shape = ShapeKind::Sphere;
+            ball.material = light;
+            ball.transform = translation_matrix(o + Vec3d(1.3 * scale, 0, 0)) * scale_matrix(Vec3d(0.29 * scale));
+            s.add_object(ball);
+            s.background.color = Vec3(10.0f);
+            CameraDesc cam;
+            cam.position = o + Vec3d(0, 0, 0.5 * scale);
+            cam.target = o + Vec3d(0.3 * scale, 0.4 * scale, -scale);
+            cam.vfov_deg = 120;
+            s.add_camera(cam);
+            FilmSnapshot img = render(s, 24, 24, 16);
+            float maxv = 0.0f;
+            for (float v : img.rgb) maxv = std::max(maxv, v);
+            INFO("scale " << scale << " offset " << offset);
+            REQUIRE(maxv == 0.0f);
+        }
+    }
+}
+
+TEST_CASE("The same seed and spp give bit-identical images for any thread count and pass size", "[render][determinism]") {
+    SceneDesc desc = make_cornell_box();
+    FilmSnapshot a = render(desc, 40, 30, 8, 1);
+    FilmSnapshot b = render(desc, 40, 30, 8, 2);
+    FilmSnapshot c = render(desc, 40, 30, 8, 3, {}, 0, 1);  // passes of one sample each
+    REQUIRE(a.rgb == b.rgb);
+    REQUIRE(a.rgb == c.rgb);
+    FilmSnapshot d = render(desc, 40, 30, 8, 2, {}, 1);  // another seed: a different image
+    REQUIRE(a.rgb != d.rgb);
+}
+
+TEST_CASE("Cornell box: independent renders agree within their variance estimates", "[render]") {
+    // Two renders with different seeds estimate the same image: per pixel, the difference of
+    // their luminances divided by the combined standard error is close to a unit normal. A
+    // biased or seed-dependent estimator, or a wrong variance estimate, fails this.
+    SceneDesc desc = make_cornell_box();
+    const int W = 32;
+    FilmSnapshot a = render(desc, W, W, 64, 0, {}, 1), b = render(desc, W, W, 256, 0, {}, 2);
+    auto lum = [](const FilmSnapshot& s, size_t i) {
+        return 0.2126 * double(s.rgb[3 * i]) + 0.7152 * double(s.rgb[3 * i + 1]) + 0.0722 * double(s.rgb[3 * i + 2]);
+    };
+    double z2 = 0;
+    int n = 0, outliers = 0;
+    for (size_t i = 0; i < a.variance.size(); ++i) {
+        double v = double(a.variance[i]) + double(b.variance[i]);
+        if (v <= 0) {
+            REQUIRE(lum(a, i) == lum(b, i));  // noiseless pixels (none here) must agree exactly
+            continue;
+        }
+        double z = (lum(a, i) - lum(b, i)) / std::sqrt(v);
+        z2 += z * z;
+        ++n;
+        if (std::fabs(z) > 4.5) ++outliers;
+    }
+    INFO("mean z^2 " << z2 / n << " over " << n << " pixels, " << outliers << " beyond 4.5 sigma");
+    REQUIRE(n > W * W / 2);
+    CHECK(z2 / n > 0.7);
+    CHECK(z2 / n < 1.4);
+    CHECK(outliers <= 3);
+    // The walls have the expected colours: red on the left, green on the right.
+    Vec3 left = b.pixel(2, W / 2), right = b.pixel(W - 3, W / 2);
+    CHECK(left.x > 2 * left.y);
+    CHECK(right.y > 2 * right.x);
+}
+
+TEST_CASE("A render session cancels promptly and publishes only whole passes", "[render][session]") {
+    SceneDesc desc = make_cornell_box();
+    Diagnostics d;
+    auto scene = RenderScene::bake(desc, {}, d);
+    RenderSettings rs;
+    rs.width = 320;
+    rs.height = 320;
+    rs.spp = 0;  // unlimited
+    Camera cam(desc.cameras[0], rs.width, rs.height);
+    RenderSession session(scene, cam, rs);
+    session.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    FilmSnapshot mid = session.snapshot();  // readable while workers run
+    auto t0 = std::chrono::steady_clock::now();
+    session.cancel();
+    session.wait();
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    WARN("cancel latency " << ms << " ms");
+    CHECK(ms < 5000);  // bounded, not a timing target (see bench/ for latency figures)
+    RenderProgress p = session.progress();
+    REQUIRE_FALSE(p.finished);
+    REQUIRE_FALSE(session.running());
+    FilmSnapshot end = session.snapshot();
+    REQUIRE(end.passes == p.passes);
+    if (mid.width) REQUIRE(mid.passes <= end.passes);
+}
