@@ -21,6 +21,7 @@ include(cmake/Dependencies.cmake)
 add_subdirectory(engine)
 add_subdirectory(renderer)
 add_subdirectory(apps)
+add_subdirectory(bench)
 
 if(PTCR_BUILD_TESTS)
   enable_testing()

@@ -10,11 +10,15 @@ std::string format_diagnostic(const Diagnostic& d) {
         case Severity::Error: s = "error: "; break;
     }
     if (!d.loc.file.empty()) {
-        s += d.loc.file;
-        if (d.loc.line > 0) s += ":" + std::to_string(d.loc.line);
-        s += ": ";
+        s.append(d.loc.file);
+        if (d.loc.line > 0) {
+            s.push_back(':');
+            s.append(std::to_string(d.loc.line));
+        }
+        s.append(": ");
     }
-    return s + d.message;
+    s.append(d.message);
+    return s;
 }
 
 void Diagnostics::error(FileLoc loc, std::string message) {

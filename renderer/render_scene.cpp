@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "engine/mesh_shapes.h"
 #include "renderer/triangle.h"
@@ -29,7 +30,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     for (const MaterialDesc& m : desc.materials) {
         Material bm;
         bm.base_color = sanitize_color(m.base_color, 1.0f);
-        bm.emission = sanitize_color(m.emission, 1e30f);
+        bm.emission = sanitize_color(m.emission, std::numeric_limits<float>::max());
         bm.two_sided_emission = m.two_sided_emission;
         if (bm.base_color != m.base_color)
             diag.warning(loc, "material '" + m.name + "': base colour clamped to [0,1]");

@@ -60,10 +60,10 @@ std::vector<InvalidSample> RenderSession::invalid_samples() const {
     return invalid_list_;
 }
 
-void RenderSession::publish() {
+void RenderSession::publish(uint64_t passes) {
     FilmSnapshot s;
     film_.snapshot(s);
-    s.passes = passes_.load();
+    s.passes = passes;
     std::lock_guard<std::mutex> lock(snapshot_mutex_);
     published_ = std::move(s);
 }
@@ -92,9 +92,9 @@ void RenderSession::render_loop() {
         double dt = std::chrono::duration<double>(clock::now() - t0).count();
         seconds_per_spp = dt / static_cast<double>(n);
         done += n;
+        publish(passes_.load() + 1);  // visible before the counters say the pass is done
         spp_done_ = done;
         ++passes_;
-        publish();
         pass_spp = std::min<uint64_t>(2 * pass_spp, settings_.max_pass_spp);
     }
     finished_ = !cancel_.load();

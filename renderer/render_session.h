@@ -70,7 +70,7 @@ public:
 private:
     void render_loop();
     void render_pass(uint64_t spp_begin, uint64_t spp_end);
-    void publish();
+    void publish(uint64_t passes);
 
     std::shared_ptr<const RenderScene> scene_;
     Camera camera_;

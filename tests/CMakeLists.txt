@@ -47,3 +47,7 @@ ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
+
+add_executable(ptcr_slow_tests slow/test_slow.cpp)
+target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)
+catch_discover_tests(ptcr_slow_tests PROPERTIES LABELS "slow")

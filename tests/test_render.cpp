@@ -184,3 +184,68 @@ TEST_CASE("A render session cancels promptly and publishes only whole passes", "
     REQUIRE(end.passes == p.passes);
     if (mid.width) REQUIRE(mid.passes <= end.passes);
 }
+
+TEST_CASE("Invalid samples are counted, recorded as black and listed for replay", "[render]") {
+    // Two facing emitters at the largest finite radiance: their sum overflows to infinity.
+    SceneDesc s;
+    MaterialId hot = s.add_material({"hot", Vec3(0.5f), Vec3(3e38f), true});
+    for (double y : {-1.0, 1.0}) {
+        ObjectDesc q;
+        q.shape = ShapeKind::Quad;
+        q.material = hot;
+        q.transform = translation_matrix({0, y, 0}) * scale_matrix(Vec3d(10.0));
+        s.add_object(q);
+    }
+    CameraDesc cam;
+    cam.position = {0, 0, 0};
+    cam.target = {0, -1, 0.3};
+    cam.vfov_deg = 60;
+    s.add_camera(cam);
+    Diagnostics d;
+    auto scene = RenderScene::bake(s, {}, d);
+    RenderSettings rs;
+    rs.width = 8;
+    rs.height = 8;
+    rs.spp = 4;
+    RenderSession session(scene, Camera(cam, 8, 8), rs);
+    session.run();
+    RenderProgress p = session.progress();
+    REQUIRE(p.invalid_samples > 0);
+    auto list = session.invalid_samples();
+    REQUIRE_FALSE(list.empty());
+    CHECK(list[0].x >= 0);
+    CHECK(list[0].x < 8);
+    FilmSnapshot snap = session.snapshot();
+    for (float v : snap.rgb) REQUIRE(std::isfinite(v));
+}
+
+TEST_CASE("Thin lens: rays through a pixel meet on the focal plane; pinhole rays share the origin", "[render][camera]") {
+    CameraDesc c;
+    c.position = {1, 2, 3};
+    c.target = {1, 2, -7};  // focus distance 10 by default
+    c.vfov_deg = 50;
+    c.fstop = 1.4;
+    Camera cam(c, 64, 48);
+    REQUIRE(cam.has_depth_of_field());
+    for (Vec2 lens : {Vec2(0.1f, 0.2f), Vec2(0.9f, 0.5f), Vec2(0.5f, 0.99f)}) {
+        Ray a = cam.generate_ray(10.5f, 7.25f, Vec2(0.5f));
+        Ray b = cam.generate_ray(10.5f, 7.25f, lens);
+        // Both reach the plane z = -7 at the same point.
+        float ta = (-7.0f - a.o.z) / a.d.z, tb = (-7.0f - b.o.z) / b.d.z;
+        Vec3 pa = a.o + ta * a.d, pb = b.o + tb * b.d;
+        CHECK(glm::length(pa - pb) < 1e-4f);
+        CHECK(glm::length(b.o - a.o) > 0.0f);
+        // The lens radius follows the f-stop: f / (2 N) with f from a 24 mm sensor.
+        CHECK(glm::length(b.o - Vec3(1, 2, 3)) <= float(effective_aperture_radius(c)) * 1.0001f);
+    }
+    c.fstop = 0;
+    Camera pin(c, 64, 48);
+    REQUIRE_FALSE(pin.has_depth_of_field());
+    Ray r = pin.generate_ray(0.0f, 0.0f, Vec2(0.3f));
+    CHECK(r.o == Vec3(1, 2, 3));
+    // The top-left corner ray is up and to the left; the vertical FOV is exact.
+    CHECK(r.d.y > 0);
+    CHECK(r.d.x < 0);
+    Ray top = pin.generate_ray(32.0f, 0.0f, Vec2(0.0f));
+    CHECK(std::atan2(top.d.y, -top.d.z) == Approx(25.0 * M_PI / 180).epsilon(1e-5));
+}
