@@ -5,6 +5,11 @@ add_library(ptcr_engine STATIC
   mesh_shapes.cpp
   builtin_scenes.cpp
   scene_loader.cpp
+  image.cpp
+  loaders/gltf_loader.cpp
+  loaders/obj_loader.cpp
 )
 target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options PRIVATE ptcr_warnings)
+target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options
+  PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
+          nlohmann_json::nlohmann_json)

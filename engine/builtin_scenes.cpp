@@ -71,10 +71,10 @@ SceneDesc make_cornell_box() {
     SceneDesc s;
     s.name = "cornell";
     // Reflectances and emission: the widely used RGB fit of the measured spectra.
-    MaterialId white = s.add_material({"white", {0.725f, 0.71f, 0.68f}, {0, 0, 0}, false});
-    MaterialId red = s.add_material({"red", {0.63f, 0.065f, 0.05f}, {0, 0, 0}, false});
-    MaterialId green = s.add_material({"green", {0.14f, 0.45f, 0.091f}, {0, 0, 0}, false});
-    MaterialId light = s.add_material({"light", {0.78f, 0.78f, 0.78f}, {17.0f, 12.0f, 4.0f}, false});
+    MaterialId white = s.add_material(diffuse_material("white", {0.725f, 0.71f, 0.68f}, {0, 0, 0}, false));
+    MaterialId red = s.add_material(diffuse_material("red", {0.63f, 0.065f, 0.05f}, {0, 0, 0}, false));
+    MaterialId green = s.add_material(diffuse_material("green", {0.14f, 0.45f, 0.091f}, {0, 0, 0}, false));
+    MaterialId light = s.add_material(diffuse_material("light", {0.78f, 0.78f, 0.78f}, {17.0f, 12.0f, 4.0f}, false));
 
     add_quad(s, "floor", white, mm(552.8f, 0, 0), mm(0, 0, 0), mm(0, 0, 559.2f), mm(549.6f, 0, 559.2f));
     add_quad(s, "ceiling", white, mm(556, 548.8f, 0), mm(556, 548.8f, 559.2f), mm(0, 548.8f, 559.2f),
@@ -107,7 +107,7 @@ SceneDesc make_cornell_box() {
 SceneDesc make_furnace_scene(float albedo) {
     SceneDesc s;
     s.name = albedo == 1.0f ? "furnace" : "furnace-half";
-    MaterialId mat = s.add_material({"diffuse", Vec3(albedo), Vec3(0.0f), false});
+    MaterialId mat = s.add_material(diffuse_material("diffuse", Vec3(albedo), Vec3(0.0f), false));
     ObjectDesc o;
     o.name = "sphere";
     o.shape = ShapeKind::Sphere;

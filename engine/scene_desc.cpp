@@ -21,6 +21,24 @@ CameraId SceneDesc::add_camera(CameraDesc c) {
     return static_cast<CameraId>(cameras.size() - 1);
 }
 
+ImageId SceneDesc::add_image(Image i) {
+    images.push_back(std::move(i));
+    return static_cast<ImageId>(images.size() - 1);
+}
+TextureId SceneDesc::add_texture(TextureDesc t) {
+    textures.push_back(std::move(t));
+    return static_cast<TextureId>(textures.size() - 1);
+}
+
+MaterialDesc diffuse_material(std::string name, Vec3 base_color, Vec3 emission, bool two_sided) {
+    MaterialDesc m;
+    m.name = std::move(name);
+    m.base_color = base_color;
+    m.emission = emission;
+    m.two_sided_emission = two_sided;
+    return m;
+}
+
 double focal_length_for_vfov(double vfov_deg) {
     constexpr double kSensorHeight = 0.024;
     return 0.5 * kSensorHeight / std::tan(0.5 * vfov_deg * 3.14159265358979323846 / 180.0);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/image.h"
 #include "engine/math.h"
 
 namespace ptcr {
@@ -13,23 +14,114 @@ namespace ptcr {
 using MeshId = int32_t;
 using MaterialId = int32_t;
 using CameraId = int32_t;
+using ImageId = int32_t;
+using TextureId = int32_t;
 
-/// An indexed triangle mesh in object space. `normals` and `uvs` are empty or one per vertex.
+/// An indexed triangle mesh in object space. Every attribute array is empty or has one entry
+/// per vertex. UV origin is the top-left of the image (glTF convention: v grows downwards).
 struct MeshDesc {
     std::string name;
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
-    std::vector<Vec2> uvs;
+    std::vector<Vec4> tangents;  ///< xyz tangent, w = bitangent sign (glTF TANGENT)
+    std::vector<Vec2> uvs;       ///< TEXCOORD_0
+    std::vector<Vec2> uvs1;      ///< TEXCOORD_1
+    std::vector<Vec4> colors;    ///< COLOR_0, linear RGBA
     std::vector<uint32_t> indices;  ///< three per triangle
 };
 
-/// The material model of the foundation: Lambertian reflection plus emission. Later material
-/// models extend this struct; the baked renderer side uses closed polymorphism over BSDFs.
+enum class WrapMode { Repeat, ClampToEdge, MirroredRepeat };
+enum class FilterMode { Nearest, Linear };
+
+/// A texture: an image (or a procedural pattern) with its sampler state.
+struct TextureDesc {
+    enum class Kind { Image, Checker };
+    std::string name;
+    Kind kind = Kind::Image;
+    ImageId image = -1;
+    WrapMode wrap_s = WrapMode::Repeat, wrap_t = WrapMode::Repeat;
+    FilterMode filter = FilterMode::Linear;
+    /// Checker: `checker_scale` squares per unit UV, alternating these two linear colours.
+    Vec3 checker_a{0.9f}, checker_b{0.1f};
+    float checker_scale = 8.0f;
+};
+
+/// KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv.
+struct TextureTransform {
+    Vec2 offset{0.0f};
+    float rotation = 0.0f;  ///< radians, counter-clockwise in UV space
+    Vec2 scale{1.0f};
+};
+
+/// A material's use of a texture: which texture, which UV set, and how UVs are transformed.
+struct TextureSlot {
+    TextureId texture = -1;  ///< -1 = none
+    int texcoord = 0;        ///< 0 or 1
+    TextureTransform transform;
+    float scale = 1.0f;      ///< normal map scale / occlusion strength
+    bool present() const { return texture >= 0; }
+};
+
+enum class AlphaMode { Opaque, Mask, Blend };
+
+/// The material model: glTF 2.0 metallic-roughness with the KHR extensions PTCR renders. All
+/// factors multiply their textures. Colours are linear. Units: emission in W/sr/m^2.
+/// The defaults here describe a plain Lambertian surface (no specular layer); the glTF loader
+/// applies glTF's own defaults (metallic 1, specular 1) explicitly.
 struct MaterialDesc {
     std::string name;
-    Vec3 base_color{0.8f};  ///< diffuse albedo in [0,1] per channel, linear
-    Vec3 emission{0.0f};    ///< emitted radiance (W/sr/m^2 per channel), front side only
+    Vec3 base_color{0.8f};  ///< linear RGB (glTF baseColorFactor.rgb)
+    Vec3 emission{0.0f};    ///< emissive factor x emissive strength (front side only)
     bool two_sided_emission = false;
+
+    float alpha = 1.0f;  ///< baseColorFactor.a
+    TextureSlot base_color_texture;  ///< sRGB; RGB multiplies base_color, A multiplies alpha
+    float metallic = 0.0f, roughness = 1.0f;
+    TextureSlot metallic_roughness_texture;  ///< linear; G = roughness, B = metallic
+    TextureSlot normal_texture;              ///< linear tangent-space normal; slot.scale
+    TextureSlot occlusion_texture;           ///< kept for export; path tracing computes occlusion
+    TextureSlot emissive_texture;            ///< sRGB; multiplies emission
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha_cutoff = 0.5f;
+    bool double_sided = false;
+    bool unlit = false;  ///< KHR_materials_unlit: base colour is emitted radiance, no shading
+
+    float ior = 1.5f;  ///< KHR_materials_ior
+    float specular = 0.0f;             ///< KHR_materials_specular specularFactor (glTF default 1)
+    Vec3 specular_color{1.0f};         ///< specularColorFactor
+    TextureSlot specular_texture;      ///< A channel, linear
+    TextureSlot specular_color_texture;  ///< RGB, sRGB
+
+    float transmission = 0.0f;  ///< KHR_materials_transmission
+    TextureSlot transmission_texture;  ///< R channel
+    float thickness = 0.0f;     ///< KHR_materials_volume; 0 = thin-walled
+    TextureSlot thickness_texture;     ///< G channel
+    float attenuation_distance = kInfinity;
+    Vec3 attenuation_color{1.0f};
+
+    float clearcoat = 0.0f;  ///< KHR_materials_clearcoat
+    TextureSlot clearcoat_texture;            ///< R
+    float clearcoat_roughness = 0.0f;
+    TextureSlot clearcoat_roughness_texture;  ///< G
+    TextureSlot clearcoat_normal_texture;
+
+    Vec3 sheen_color{0.0f};  ///< KHR_materials_sheen
+    TextureSlot sheen_color_texture;      ///< RGB, sRGB
+    float sheen_roughness = 0.0f;
+    TextureSlot sheen_roughness_texture;  ///< A
+};
+
+/// Punctual lights (KHR_lights_punctual) and the sun. Rendered from the lights issue on;
+/// until then the renderer reports them as not yet supported.
+struct LightDesc {
+    enum class Kind { Point, Spot, Directional };
+    std::string name;
+    Kind kind = Kind::Point;
+    Vec3 color{1.0f};
+    float intensity = 1.0f;  ///< candela (point, spot) or lux (directional)
+    float range = 0.0f;      ///< 0 = infinite
+    float inner_cone = 0.0f, outer_cone = 0.7853982f;  ///< spot, radians
+    Mat4d transform{1.0};    ///< world from light: position, and -Z is the direction
 };
 
 /// What an object is made of. Analytic spheres are the unit sphere at the origin in object
@@ -55,6 +147,8 @@ struct CameraDesc {
     Vec3d position{0, 0, 5};
     Vec3d target{0, 0, 0};
     Vec3d up{0, 1, 0};
+    bool orthographic = false;
+    double ortho_height = 2.0;  ///< orthographic: height of the view in scene units
     double vfov_deg = 45.0;   ///< vertical field of view
     double aspect = 0.0;      ///< width / height; 0 = not set (the image decides)
     /// Thin lens. aperture_radius > 0 enables depth of field; fstop > 0 overrides it with
@@ -82,6 +176,9 @@ struct SceneDesc {
     std::vector<MaterialDesc> materials;
     std::vector<ObjectDesc> objects;
     std::vector<CameraDesc> cameras;
+    std::vector<Image> images;
+    std::vector<TextureDesc> textures;
+    std::vector<LightDesc> lights;
     BackgroundDesc background;
     RenderSettingsDesc settings;
 
@@ -89,7 +186,13 @@ struct SceneDesc {
     MaterialId add_material(MaterialDesc m);
     int add_object(ObjectDesc o);
     CameraId add_camera(CameraDesc c);
+    ImageId add_image(Image i);
+    TextureId add_texture(TextureDesc t);
 };
+
+/// A plain Lambertian material with optional emission.
+MaterialDesc diffuse_material(std::string name, Vec3 base_color, Vec3 emission = Vec3(0.0f),
+                              bool two_sided_emission = false);
 
 /// Camera convention helpers: the focal length in scene units (metres) of a 24 mm-high sensor.
 double focal_length_for_vfov(double vfov_deg);

@@ -3,7 +3,12 @@
 #include <filesystem>
 #include <system_error>
 
+#include <algorithm>
+#include <cctype>
+
 #include "engine/builtin_scenes.h"
+#include "engine/loaders/gltf_loader.h"
+#include "engine/loaders/obj_loader.h"
 
 namespace ptcr {
 
@@ -39,8 +44,11 @@ LoadResult load_scene(const std::string& spec) {
         return r;
     }
     std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".gltf" || ext == ".glb") return load_gltf(spec);
+    if (ext == ".obj") return load_obj(spec);
     r.diagnostics.error({spec, 0}, "unsupported scene format '" + ext +
-                                       "' (this build reads built-in scenes: builtin:NAME)");
+                                       "' (supported: .gltf, .glb, .obj, builtin:NAME)");
     return r;
 }
 

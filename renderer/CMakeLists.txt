@@ -9,6 +9,7 @@ add_library(ptcr_renderer STATIC
   render_session.cpp
   sampling.cpp
   sphere.cpp
+  texture.cpp
   tonemap.cpp
   triangle.cpp
 )

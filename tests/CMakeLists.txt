@@ -15,6 +15,14 @@ add_executable(ptcr_tests
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
 
+# Module suites kept in their own executables so each builds and runs on its own.
+foreach(suite texture gltf obj)
+  add_executable(ptcr_${suite}_tests main.cpp test_${suite}.cpp)
+  target_link_libraries(ptcr_${suite}_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
+  target_compile_definitions(ptcr_${suite}_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  catch_discover_tests(ptcr_${suite}_tests PROPERTIES LABELS "unit")
+endforeach()
+
 # Command-line contract: exit codes and messages of the real binary.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(ptcr_bin $<TARGET_FILE:ptcr>)

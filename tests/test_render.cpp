@@ -79,8 +79,8 @@ TEST_CASE("Light leaks: a closed box lit only from outside is exactly black insi
     for (auto [scale, offset] : configs) {
         {
             SceneDesc s;
-            MaterialId white = s.add_material({"white", Vec3(0.9f), Vec3(0.0f), false});
-            MaterialId light = s.add_material({"light", Vec3(0.5f), Vec3(50.0f), true});
+            MaterialId white = s.add_material(diffuse_material("white", Vec3(0.9f), Vec3(0.0f), false));
+            MaterialId light = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(50.0f), true));
             Vec3d o(offset, 0, 0);
             ObjectDesc box;  // closed box of zero-thickness walls
             box.shape = ShapeKind::Box;
@@ -188,7 +188,7 @@ TEST_CASE("A render session cancels promptly and publishes only whole passes", "
 TEST_CASE("Invalid samples are counted, recorded as black and listed for replay", "[render]") {
     // Two facing emitters at the largest finite radiance: their sum overflows to infinity.
     SceneDesc s;
-    MaterialId hot = s.add_material({"hot", Vec3(0.5f), Vec3(3e38f), true});
+    MaterialId hot = s.add_material(diffuse_material("hot", Vec3(0.5f), Vec3(3e38f), true));
     for (double y : {-1.0, 1.0}) {
         ObjectDesc q;
         q.shape = ShapeKind::Quad;

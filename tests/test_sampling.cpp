@@ -83,7 +83,7 @@ struct LightFixture {
     std::shared_ptr<const RenderScene> scene;
     explicit LightFixture(ObjectDesc emitter) {
         SceneDesc s;
-        MaterialId m = s.add_material({"light", Vec3(0.5f), Vec3(1.0f, 2.0f, 3.0f), false});
+        MaterialId m = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(1.0f, 2.0f, 3.0f), false));
         emitter.material = m;
         if (emitter.shape == ShapeKind::Mesh) emitter.mesh = s.add_mesh(make_quad_from_corners({-1, 1, -1}, {1, 1, -1}, {0.5f, 2, 1}, {-1, 1.5f, 1}));
         s.add_object(emitter);

@@ -79,7 +79,7 @@ TEST_CASE("Baking skips broken pieces with warnings and never crashes", "[scene]
     bad_mat.shape = ShapeKind::Sphere;
     bad_mat.material = 99;
     s.add_object(bad_mat);
-    s.add_material({"neg", Vec3(-1.0f, 2.0f, NAN), Vec3(NAN), false});
+    s.add_material(diffuse_material("neg", Vec3(-1.0f, 2.0f, NAN), Vec3(NAN), false));
     Diagnostics d;
     auto r = RenderScene::bake(s, {}, d);
     REQUIRE(r->triangle_count() == 1);
