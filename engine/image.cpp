@@ -1,12 +1,297 @@
-// Image loading (stub until implemented).
+// Image loading: stb_image for the 8-bit formats and Radiance HDR, tinyexr for OpenEXR. Every
+// path reads the header first and refuses absurd sizes before anything is allocated.
 #include "engine/image.h"
+
+#include <stb_image.h>
+#include <tinyexr.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <memory>
 
 namespace ptcr {
 
-ImageLoadResult load_image_file(const std::string& path) { return {std::nullopt, path + ": image loading not implemented"}; }
-ImageLoadResult load_image_memory(const uint8_t*, size_t, const std::string& name) {
-    return {std::nullopt, name + ": image loading not implemented"};
+namespace {
+
+ImageLoadResult fail(const std::string& name, const std::string& what) {
+    return {std::nullopt, name + ": " + what};
 }
+
+/// "" when the size is acceptable, otherwise why not.
+std::string check_dimensions(int64_t w, int64_t h) {
+    if (w <= 0 || h <= 0)
+        return "invalid image size " + std::to_string(w) + " x " + std::to_string(h);
+    if (w > kMaxImagePixels / h)
+        return "image is " + std::to_string(w) + " x " + std::to_string(h) +
+               " pixels, more than the limit of " + std::to_string(kMaxImagePixels) + " pixels";
+    return {};
+}
+
+/// The format a file claims by its first bytes, for messages ("" when there is no magic number,
+/// as with TGA). stb_image itself only ever says "unknown image type" when its header probe fails.
+std::string sniff_format(const uint8_t* data, size_t size) {
+    auto starts = [&](const char* magic, size_t n) {
+        return size >= n && std::memcmp(data, magic, n) == 0;
+    };
+    if (starts("\x89PNG\r\n\x1a\n", 8)) return "PNG";
+    if (starts("\xff\xd8\xff", 3)) return "JPEG";
+    if (starts("GIF87a", 6) || starts("GIF89a", 6)) return "GIF";
+    if (starts("BM", 2)) return "BMP";
+    if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return "HDR";
+    if (starts("8BPS", 4)) return "PSD";
+    return {};
+}
+
+uint32_t be32(const uint8_t* p) {
+    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3];
+}
+
+/// Whether a PNG's chunk sequence ends before its IEND chunk does (a cut-off download).
+bool png_is_truncated(const uint8_t* data, size_t size) {
+    size_t at = 8;
+    while (at + 8 <= size) {
+        const uint64_t len = be32(data + at);
+        if (std::memcmp(data + at + 4, "IEND", 4) == 0) return false;
+        at += 12 + len;  // length, type, data, CRC
+    }
+    return true;
+}
+
+/// Why stb_image could not decode data whose header it read. Its own reason is appended when it
+/// says something (short ones are fragments of chunk names from its static buffers).
+std::string decode_failure(const std::string& format, const uint8_t* data, size_t size) {
+    if (format == "PNG" && png_is_truncated(data, size)) return "truncated PNG";
+    std::string s = "truncated or corrupt " + (format.empty() ? std::string("image data") : format);
+    const char* r = stbi_failure_reason();
+    if (r && std::strlen(r) > 4) s += std::string(": ") + r;
+    return s;
+}
+
+bool is_exr(const uint8_t* data, size_t size) {
+    static constexpr uint8_t kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+    return size >= 4 && std::memcmp(data, kMagic, 4) == 0;
+}
+
+/// tinyexr error text, freed.
+std::string exr_reason(const char* msg, const char* fallback) {
+    std::string s = msg ? msg : fallback;
+    if (msg) FreeEXRErrorMessage(msg);
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return s;
+}
+
+ImageLoadResult load_exr(const uint8_t* data, size_t size, const std::string& name) {
+    EXRVersion version;
+    if (ParseEXRVersionFromMemory(&version, data, size) != TINYEXR_SUCCESS)
+        return fail(name, "cannot decode image (EXR: bad or truncated version header)");
+    if (version.multipart || version.non_image)
+        return fail(name,
+                    "cannot decode image (EXR: multi-part and deep images are not supported)");
+
+    // Read the header alone first: its data window gives the size before any pixel memory.
+    EXRHeader header;
+    InitEXRHeader(&header);
+    const char* msg = nullptr;
+    if (ParseEXRHeaderFromMemory(&header, &version, data, size, &msg) != TINYEXR_SUCCESS) {
+        FreeEXRHeader(&header);
+        return fail(name, "cannot decode image (EXR: " + exr_reason(msg, "bad header") + ")");
+    }
+    const int64_t w = int64_t(header.data_window.max_x) - header.data_window.min_x + 1;
+    const int64_t h = int64_t(header.data_window.max_y) - header.data_window.min_y + 1;
+    bool has_alpha = false;
+    for (int c = 0; c < header.num_channels; ++c)
+        if (std::strcmp(header.channels[c].name, "A") == 0) has_alpha = true;
+    // tinyexr reads any single channel as grey (and copies it into alpha): keep it as one.
+    const int channels = header.num_channels == 1 ? 1 : has_alpha ? 4 : 3;
+    FreeEXRHeader(&header);
+    if (std::string bad = check_dimensions(w, h); !bad.empty()) return fail(name, bad);
+
+    float* rgba = nullptr;
+    int iw = 0, ih = 0;
+    msg = nullptr;
+    if (LoadEXRFromMemory(&rgba, &iw, &ih, data, size, &msg) != TINYEXR_SUCCESS || !rgba) {
+        std::free(rgba);
+        return fail(name,
+                    "cannot decode image (EXR: " + exr_reason(msg, "unreadable pixel data") + ")");
+    }
+    std::unique_ptr<float, decltype(&std::free)> owner(rgba, &std::free);
+    if (int64_t(iw) != w || int64_t(ih) != h)
+        return fail(name, "cannot decode image (EXR: decoded size does not match its header)");
+
+    Image img;
+    img.name = name;
+    img.width = iw;
+    img.height = ih;
+    img.channels = channels;
+    const size_t n = static_cast<size_t>(iw) * static_cast<size_t>(ih);
+    img.f32.resize(n * static_cast<size_t>(channels));
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < channels; ++c)
+            img.f32[i * static_cast<size_t>(channels) + static_cast<size_t>(c)] =
+                rgba[4 * i + static_cast<size_t>(c)];
+    return {std::move(img), {}};
+}
+
+/// stb_image's Radiance reader loops forever on a zero-length run, which is what it reads at the
+/// end of truncated data (its byte reader returns 0 there), and silently zero-fills short flat
+/// data. Walk the pixel stream the same way it will, without decoding, and refuse both first.
+/// Returns "" when the stream is complete, otherwise the reason.
+std::string check_hdr_stream(const uint8_t* data, size_t size, int64_t width, int64_t height) {
+    const uint8_t* p = data;
+    const uint8_t* const end = data + size;
+    auto get8 = [&]() -> int { return p < end ? *p++ : 0; };
+    // Header lines exactly as stb_image tokenises them: identifier, variables up to an empty
+    // line, then the resolution line. Pixel data starts after it.
+    auto skip_token = [&]() -> size_t {
+        size_t len = 0;
+        int c = get8();
+        while (p < end && c != '\n') {
+            if (++len == 1023) {
+                while (p < end && get8() != '\n') {
+                }
+                break;
+            }
+            c = get8();
+        }
+        return len;
+    };
+    skip_token();
+    while (skip_token() != 0) {
+    }
+    skip_token();
+
+    const auto remaining = [&]() { return static_cast<int64_t>(end - p); };
+    const int64_t flat_bytes = width * height * 4;
+    if (width < 8 || width >= 32768)  // stb_image reads these unencoded
+        return remaining() < flat_bytes ? "truncated HDR pixel data" : "";
+    for (int64_t y = 0; y < height; ++y) {
+        if (remaining() < 4) return "truncated HDR pixel data";
+        if (p[0] != 2 || p[1] != 2 || (p[2] & 0x80)) {
+            // Not run-length encoded: stb_image reads the whole image flat from here.
+            return remaining() < flat_bytes ? "truncated HDR pixel data" : "";
+        }
+        if (((int64_t(p[2]) << 8) | p[3]) != width) return "corrupt HDR scanline length";
+        p += 4;
+        for (int channel = 0; channel < 4; ++channel) {
+            for (int64_t x = 0; x < width;) {
+                if (p >= end) return "truncated HDR pixel data";
+                int count = *p++;
+                if (count > 128) {  // a run of one value
+                    if (p >= end) return "truncated HDR pixel data";
+                    ++p;
+                    count -= 128;
+                } else {  // literal bytes
+                    if (count == 0) return "corrupt HDR run-length data (empty run)";
+                    if (remaining() < count) return "truncated HDR pixel data";
+                    p += count;
+                }
+                if (count > width - x) return "corrupt HDR run-length data";
+                x += count;
+            }
+        }
+    }
+    return {};
+}
+
+ImageLoadResult load_stb(const uint8_t* data, size_t size, const std::string& name) {
+    const int len = static_cast<int>(size);  // the caller checked size <= INT_MAX
+    const std::string format = sniff_format(data, size);
+    // stb_image's PNG probe rejects sizes it finds too large only with "unknown image type":
+    // read the IHDR size directly so such a file is refused with its real dimensions.
+    if (format == "PNG" && size >= 24 && std::memcmp(data + 12, "IHDR", 4) == 0) {
+        if (std::string bad = check_dimensions(be32(data + 16), be32(data + 20)); !bad.empty())
+            return fail(name, bad);
+    }
+    int w = 0, h = 0, comp = 0;
+    if (!stbi_info_from_memory(data, len, &w, &h, &comp)) {
+        if (format.empty())
+            return fail(name, "cannot decode image (unrecognised format; expected PNG, JPEG, "
+                              "BMP, TGA, GIF, HDR or EXR)");
+        if (format == "PNG" && png_is_truncated(data, size))
+            return fail(name, "cannot decode image (truncated PNG)");
+        return fail(name, "cannot decode image (truncated or corrupt " + format + " header)");
+    }
+    if (std::string bad = check_dimensions(w, h); !bad.empty()) return fail(name, bad);
+
+    Image img;
+    img.name = name;
+    if (stbi_is_hdr_from_memory(data, len)) {
+        if (std::string bad = check_hdr_stream(data, size, w, h); !bad.empty())
+            return fail(name, "cannot decode image (" + bad + ")");
+        int iw = 0, ih = 0, ic = 0;
+        float* px = stbi_loadf_from_memory(data, len, &iw, &ih, &ic, 0);
+        if (!px)
+            return fail(name, "cannot decode image (" + decode_failure("HDR", data, size) + ")");
+        std::unique_ptr<float, decltype(&stbi_image_free)> owner(px, &stbi_image_free);
+        if (iw != w || ih != h || ic < 1 || ic > 4)
+            return fail(name, "cannot decode image (decoded size does not match its header)");
+        img.width = iw;
+        img.height = ih;
+        img.channels = ic;
+        img.f32.assign(px, px + static_cast<size_t>(iw) * static_cast<size_t>(ih) *
+                                    static_cast<size_t>(ic));
+    } else {
+        // 16-bit PNGs come back reduced to 8 bits: stb_image's default for this call.
+        int iw = 0, ih = 0, ic = 0;
+        uint8_t* px = stbi_load_from_memory(data, len, &iw, &ih, &ic, 0);
+        if (!px)
+            return fail(name, "cannot decode image (" + decode_failure(format, data, size) + ")");
+        std::unique_ptr<uint8_t, decltype(&stbi_image_free)> owner(px, &stbi_image_free);
+        if (iw != w || ih != h || ic < 1 || ic > 4)
+            return fail(name, "cannot decode image (decoded size does not match its header)");
+        img.width = iw;
+        img.height = ih;
+        img.channels = ic;
+        img.u8.assign(px, px + static_cast<size_t>(iw) * static_cast<size_t>(ih) *
+                                   static_cast<size_t>(ic));
+    }
+    return {std::move(img), {}};
+}
+
+}  // namespace
+
+ImageLoadResult load_image_file(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+    std::unique_ptr<std::FILE, decltype(&std::fclose)> owner(f, &std::fclose);
+    try {
+        // Read in chunks rather than trusting a size from the file system (pipes, /proc),
+        // but stop as soon as the file is bigger than any decoder accepts.
+        std::vector<uint8_t> bytes;
+        uint8_t chunk[1 << 16];
+        for (;;) {
+            size_t got = std::fread(chunk, 1, sizeof(chunk), f);
+            if (got > 0) {
+                if (bytes.size() + got > static_cast<size_t>(INT_MAX))
+                    return fail(path, "cannot read (file larger than 2 GiB)");
+                bytes.insert(bytes.end(), chunk, chunk + got);
+            }
+            if (got < sizeof(chunk)) break;
+        }
+        if (std::ferror(f))
+            return fail(path, std::string("cannot read (") + std::strerror(errno) + ")");
+        return load_image_memory(bytes.data(), bytes.size(), path);
+    } catch (const std::exception& e) {
+        return fail(path, std::string("cannot read (") + e.what() + ")");
+    }
+}
+
+ImageLoadResult load_image_memory(const uint8_t* data, size_t size, const std::string& name) {
+    if (!data || size == 0) return fail(name, "cannot decode image (no data)");
+    if (size > static_cast<size_t>(INT_MAX))
+        return fail(name, "cannot decode image (more than 2 GiB of data)");
+    try {
+        if (is_exr(data, size)) return load_exr(data, size, name);
+        return load_stb(data, size, name);
+    } catch (const std::exception& e) {  // std::bad_alloc from the copies: never throw
+        return fail(name, std::string("cannot decode image (") + e.what() + ")");
+    }
+}
+
 Image make_missing_texture_image(const std::string& name) {
     Image img;
     img.name = name;

@@ -1,10 +1,13 @@
 add_library(ptcr_renderer STATIC
+  bsdf_tables.cpp
   bvh.cpp
   camera.cpp
   film.cpp
   image_io.cpp
   integrator.cpp
   lights.cpp
+  lobes.cpp
+  pbr_bsdf.cpp
   render_scene.cpp
   render_session.cpp
   sampling.cpp

@@ -13,6 +13,15 @@ enum class Effect : uint32_t {
     DepthOfField = 1u << 2,
     Spheres = 1u << 3,     ///< analytic spheres
     ShadingNormals = 1u << 4,
+    Textures = 1u << 5,
+    NormalMaps = 1u << 6,
+    Alpha = 1u << 7,          ///< alpha mask or blend
+    Transmission = 1u << 8,
+    Volumes = 1u << 9,        ///< absorbing interiors (Beer-Lambert)
+    Specular = 1u << 10,      ///< glossy or mirror lobes (metal, specular, clearcoat)
+    Sheen = 1u << 11,
+    Unlit = 1u << 12,
+    PunctualLights = 1u << 13,
 };
 
 class EffectSet {
@@ -31,7 +40,11 @@ inline std::vector<std::string> EffectSet::names() const {
     static const std::pair<Effect, const char*> kNames[] = {
         {Effect::EmissiveGeometry, "emissive_geometry"}, {Effect::Background, "background"},
         {Effect::DepthOfField, "depth_of_field"},       {Effect::Spheres, "analytic_spheres"},
-        {Effect::ShadingNormals, "shading_normals"},
+        {Effect::ShadingNormals, "shading_normals"},       {Effect::Textures, "textures"},
+        {Effect::NormalMaps, "normal_maps"},               {Effect::Alpha, "alpha"},
+        {Effect::Transmission, "transmission"},           {Effect::Volumes, "volumes"},
+        {Effect::Specular, "specular"},                   {Effect::Sheen, "sheen"},
+        {Effect::Unlit, "unlit"},                         {Effect::PunctualLights, "punctual_lights"},
     };
     std::vector<std::string> out;
     for (const auto& [e, name] : kNames)

@@ -8,7 +8,29 @@ namespace ptcr {
 
 namespace {
 constexpr uint32_t kDimsPerBounce = 8;
+constexpr int kMaxPassThrough = 256;  // alpha-transparent surfaces crossed without a bounce
+
+// Visibility along a shadow segment over t in (0, t_max): 1 when clear, 0 when blocked, and
+// the product of (1 - alpha) over alpha-blended surfaces in between.
+float shadow_transmittance(const RenderScene& scene, Ray ray, float t_max) {
+    if (!scene.effects().has(Effect::Alpha)) return scene.occluded(ray, t_max) ? 0.0f : 1.0f;
+    float tr = 1.0f;
+    for (int i = 0; i < kMaxPassThrough; ++i) {
+        auto si = scene.intersect(ray, t_max);
+        if (!si) return tr;
+        float a = scene.eval_alpha(*si);
+        if (a >= 1.0f) return 0.0f;
+        tr *= 1.0f - a;
+        if (tr <= 0.0f) return 0.0f;
+        // Continue from the hit towards the same end point.
+        Vec3 end = ray.o + ray.d * t_max;
+        Vec3 o = offset_ray_origin(si->sp, ray.d);
+        ray = {o, end - o};
+        t_max = 1.0f;
+    }
+    return 0.0f;
 }
+}  // namespace
 
 Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                         TraceCounters& counters) const {
@@ -16,13 +38,23 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
     Ray ray = camera_ray;
     bool specular_bounce = false;
     float prev_bsdf_pdf = 0.0f;  // solid-angle pdf of the direction that produced `ray`
+    float eta_scale = 1.0f;      // radiance scaling by refraction, undone for Russian roulette
     Vec3 prev_p(0.0f);
+    const Material* medium = nullptr;  // absorbing interior the path is in, if any
     const bool have_lights = !scene_.light_sampler().empty();
+    int pass_through = 0;
 
     for (int depth = 0;; ++depth) {
         sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth));
         ++counters.rays;
         auto si = scene_.intersect(ray);
+        if (medium) {
+            // Beer-Lambert over the segment inside the medium (ray.d is unit length here).
+            const MaterialDesc& md = medium->desc;
+            if (!si) break;
+            Vec3 sigma = -glm::log(glm::max(md.attenuation_color, Vec3(1e-6f))) / md.attenuation_distance;
+            beta *= glm::exp(-sigma * si->t * glm::length(ray.d));
+        }
         if (!si) {
             // Escaped: the constant environment is reached only by BSDF sampling (weight 1).
             L += beta * scene_.background();
@@ -31,11 +63,30 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         const Vec3 wo = -glm::normalize(ray.d);
         const Material& mat = scene_.material(si->info->material);
 
-        // Emission found by BSDF sampling, weighted against light sampling.
-        if (mat.is_emissive() && si->info->light >= 0) {
-            const Light& light = scene_.lights()[static_cast<size_t>(si->info->light)];
-            Vec3 le = light_emitted(light, si->sp.ng, wo);
-            if (depth == 0 || specular_bounce) {
+        // Alpha: transparent surfaces are crossed without counting a bounce.
+        if (mat.has_alpha && pass_through < kMaxPassThrough) {
+            float a = scene_.eval_alpha(*si);
+            sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth) + 7);
+            if (a < 1.0f && sampler.get1d() >= a) {
+                ray = spawn_ray(si->sp, ray.d);
+                ++pass_through;
+                --depth;
+                continue;
+            }
+            sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth));
+        }
+        MaterialPoint mp = scene_.eval_material(*si);
+        if (mp.unlit) {
+            L += beta * mp.emission;
+            break;
+        }
+
+        // Emission found by BSDF sampling, weighted against light sampling when the emitter
+        // is a sampled light.
+        if (mat.is_emissive()) {
+            bool front = mat.two_sided_emission || glm::dot(si->sp.ng, wo) > 0;
+            Vec3 le = front ? mp.emission : Vec3(0.0f);
+            if (si->info->light < 0 || depth == 0 || specular_bounce) {
                 L += beta * le;
             } else if (le != Vec3(0.0f)) {
                 float pl = light_pdf(scene_, static_cast<uint32_t>(si->info->light), prev_p, si->sp.p, si->sp.ng);
@@ -44,7 +95,7 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         }
         if (depth >= settings_.max_bounces) break;
 
-        Bsdf bsdf(DiffuseBsdf{mat.base_color}, si->ns, si->sp.ng, wo);
+        Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided);
 
         // Next-event estimation.
         float u_choose = sampler.get1d();
@@ -55,33 +106,41 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                 Vec3 f = bsdf.eval(wo, ls->wi);
                 if (f != Vec3(0.0f)) {
                     ++counters.rays;
-                    Ray shadow = spawn_ray_to(si->sp, ls->point);
-                    if (!scene_.occluded(shadow, 1.0f)) {
+                    float tr = shadow_transmittance(scene_, spawn_ray_to(si->sp, ls->point), 1.0f);
+                    if (tr > 0.0f) {
                         float pb = bsdf.pdf(wo, ls->wi);
                         float w = power_heuristic(ls->pdf, pb);
-                        L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (w / ls->pdf);
+                        L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
                     }
                 }
             }
         }
 
         // Continue the path by sampling the BSDF.
-        auto bs = bsdf.sample(wo, sampler.get2d());
+        float uc = sampler.get1d();
+        auto bs = bsdf.sample(wo, sampler.get2d(), uc);
         if (!bs || bs->f == Vec3(0.0f) || !(bs->pdf > 0.0f)) break;
         beta *= bs->f * (bsdf.abs_cos(bs->wi) / bs->pdf);
         specular_bounce = bs->specular;
-        prev_bsdf_pdf = bs->pdf;
+        prev_bsdf_pdf = bs->specular ? 0.0f : bs->pdf;
         prev_p = si->sp.p;
+        if (bs->transmission) {
+            eta_scale *= bs->eta * bs->eta;
+            // Entering or leaving an absorbing interior (normals point outwards).
+            if (mat.is_volumetric() && std::isfinite(mat.desc.attenuation_distance))
+                medium = glm::dot(bs->wi, si->sp.ng) < 0 ? &mat : nullptr;
+        }
         ray = spawn_ray(si->sp, bs->wi);
 
-        // Russian roulette once the path has some depth.
-        float m = max_component(beta);
+        // Russian roulette once the path has some depth (on throughput without the eta scale,
+        // so paths inside glass are not killed for carrying compressed radiance).
+        float m = max_component(beta * eta_scale);
         if (depth >= 1 && m < 1.0f) {
             float q = std::fmax(0.0f, 1.0f - m);
             if (sampler.get1d() < q) break;
             beta /= 1.0f - q;
         }
-        if (!(m > 0.0f)) break;
+        if (!(max_component(beta) > 0.0f)) break;
     }
     return L;
 }

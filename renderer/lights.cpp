@@ -62,6 +62,7 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
         Vec2 b = sample_uniform_triangle(u);
         TriangleHit h{0.0f, b.x, b.y, 1.0f - b.x - b.y};
         s.point = triangle_point(h, t.p0, t.p1, t.p2);
+        s.point.planar_prim = light.prim;
         pdf = area_to_solid_angle(static_cast<float>(1.0 / light.area), ref.p, s.point.p, s.point.ng);
     } else {
         const SphereShape& sph = scene.sphere(light.index);

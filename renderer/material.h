@@ -1,84 +1,87 @@
 #pragma once
-// Baked materials and the BSDFs they produce at a hit. BSDFs are a closed set dispatched with
-// std::visit, so the hot path has no virtual calls; new lobes join the variant.
+// Baked materials and the BSDF they produce at a hit. BSDFs are a closed set dispatched with
+// std::visit (no virtual calls on the hot path): plain Lambertian, or the full glTF PBR model.
 #include <optional>
 #include <variant>
 
-#include "engine/math.h"
+#include "engine/scene_desc.h"
+#include "renderer/lobes.h"
+#include "renderer/pbr_bsdf.h"
 #include "renderer/sampling.h"
 
 namespace ptcr {
 
+/// A material as the renderer uses it: the description's factors, with texture slots kept.
 struct Material {
+    MaterialDesc desc;
     Vec3 base_color{0.8f};
     Vec3 emission{0.0f};
     bool two_sided_emission = false;
+    bool is_plain_diffuse = true;  ///< no specular, metal, transmission, coat, sheen or textures
+    bool has_alpha = false;        ///< mask or blend with alpha < 1 somewhere
     bool is_emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+    /// Thick (volumetric) transmission: light refracts into a medium and is absorbed over distance.
+    bool is_volumetric() const { return desc.transmission > 0.0f && desc.thickness > 0.0f; }
 };
 
-/// Direction sampled from a BSDF. `f` is the BSDF value (not divided by the pdf).
-struct BsdfSample {
-    Vec3 wi;
-    Vec3 f;
-    float pdf;
-    bool specular = false;
-};
-
-/// Lambertian reflection, albedo in [0,1]. Works in the local frame (z = shading normal on the
-/// side of wo).
+/// Lambertian reflection with albedo in [0,1], in the local frame.
 struct DiffuseBsdf {
     Vec3 albedo;
-    Vec3 eval(const Vec3& wo, const Vec3& wi) const {
-        return (wo.z > 0 && wi.z > 0) ? albedo * kInvPi : Vec3(0.0f);
-    }
-    float pdf(const Vec3& wo, const Vec3& wi) const {
-        return (wo.z > 0 && wi.z > 0) ? cosine_hemisphere_pdf(wi.z) : 0.0f;
-    }
-    std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u) const {
-        if (wo.z <= 0) return std::nullopt;
-        Vec3 wi = sample_cosine_hemisphere(u);
-        float p = cosine_hemisphere_pdf(wi.z);
+    Vec3 eval(const Vec3& wo, const Vec3& wi) const { return DiffuseLobe::eval(wo, wi, albedo); }
+    float pdf(const Vec3& wo, const Vec3& wi) const { return DiffuseLobe::pdf(wo, wi); }
+    std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u, float) const {
+        if (wo.z == 0) return std::nullopt;
+        Vec3 wi = DiffuseLobe::sample(wo, u);
+        float p = DiffuseLobe::pdf(wo, wi);
         if (!(p > 0)) return std::nullopt;
-        return BsdfSample{wi, albedo * kInvPi, p, false};
+        return BsdfSample{wi, albedo * kInvPi, p, false, false, 1.0f};
     }
+    bool is_specular() const { return false; }
 };
 
-using BsdfLobe = std::variant<DiffuseBsdf>;
+using BsdfVariant = std::variant<DiffuseBsdf, PbrBsdf>;
 
-/// A BSDF at a surface point: the lobe plus the shading frame. The frame's z axis and the
-/// geometric normal are flipped to the side of wo; reflection additionally requires wi to be
-/// on that side geometrically, so shading normals never let light through a surface.
+/// A BSDF at a surface point: the lobes plus the shading frame. For opaque and thin materials
+/// the frame is flipped to the side of wo (two-sided shading); volumetric materials keep the
+/// authored outward normal so that wo.z < 0 means "inside". Light only reflects when wi is on
+/// wo's geometric side and only transmits when it is not, so shading normals never leak light.
 class Bsdf {
 public:
-    Bsdf(const BsdfLobe& lobe, const Vec3& ns, const Vec3& ng, const Vec3& wo_world)
-        : lobe_(lobe), ng_(ng) {
-        if (glm::dot(wo_world, ng_) < 0) { ng_ = -ng_; }
+    Bsdf(BsdfVariant lobes, const Vec3& ns, const Vec3& ng, const Vec3& wo_world, bool two_sided)
+        : lobes_(std::move(lobes)), ng_(ng) {
+        if (two_sided && glm::dot(wo_world, ng_) < 0) ng_ = -ng_;
         Vec3 n = glm::dot(ns, ng_) < 0 ? -ns : ns;
         frame_ = Frame::from_z(n);
     }
     Vec3 eval(const Vec3& wo_w, const Vec3& wi_w) const {
-        if (glm::dot(wi_w, ng_) <= 0) return Vec3(0.0f);
         Vec3 wo = frame_.to_local(wo_w), wi = frame_.to_local(wi_w);
-        return std::visit([&](const auto& l) { return l.eval(wo, wi); }, lobe_);
+        bool refl_geo = glm::dot(wi_w, ng_) * glm::dot(wo_w, ng_) > 0;
+        if (refl_geo != (wo.z * wi.z > 0)) return Vec3(0.0f);
+        return std::visit([&](const auto& l) { return l.eval(wo, wi); }, lobes_);
     }
     float pdf(const Vec3& wo_w, const Vec3& wi_w) const {
         Vec3 wo = frame_.to_local(wo_w), wi = frame_.to_local(wi_w);
-        return std::visit([&](const auto& l) { return l.pdf(wo, wi); }, lobe_);
+        return std::visit([&](const auto& l) { return l.pdf(wo, wi); }, lobes_);
     }
-    std::optional<BsdfSample> sample(const Vec3& wo_w, Vec2 u) const {
+    std::optional<BsdfSample> sample(const Vec3& wo_w, Vec2 u, float uc) const {
         Vec3 wo = frame_.to_local(wo_w);
-        auto s = std::visit([&](const auto& l) { return l.sample(wo, u); }, lobe_);
+        auto s = std::visit([&](const auto& l) { return l.sample(wo, u, uc); }, lobes_);
         if (!s) return std::nullopt;
+        bool refl_loc = wo.z * s->wi.z > 0;
         s->wi = frame_.from_local(s->wi);
-        if (glm::dot(s->wi, ng_) <= 0) s->f = Vec3(0.0f);  // below the true surface
+        bool refl_geo = glm::dot(s->wi, ng_) * glm::dot(wo_w, ng_) > 0;
+        if (refl_geo != refl_loc) s->f = Vec3(0.0f);  // crossed the true surface the wrong way
         return s;
     }
     /// |cos| between wi and the shading normal.
     float abs_cos(const Vec3& wi_w) const { return std::fabs(glm::dot(wi_w, frame_.z)); }
-    bool is_specular() const { return false; }
+    bool is_specular() const {
+        return std::visit([](const auto& l) { return l.is_specular(); }, lobes_);
+    }
+    const Vec3& shading_normal() const { return frame_.z; }
 
 private:
-    BsdfLobe lobe_;
+    BsdfVariant lobes_;
     Vec3 ng_;
     Frame frame_;
 };

@@ -17,6 +17,71 @@ Vec3 sanitize_color(const Vec3& c, float hi) {
     return r;
 }
 
+float sanitize(float v, float lo, float hi, float fallback) {
+    return std::isfinite(v) ? glm::clamp(v, lo, hi) : fallback;
+}
+
+// Clamps every parameter into its valid range (warning once per material), drops texture
+// references that point nowhere, and records the effects the material calls for.
+Material bake_material(const MaterialDesc& in, size_t n_textures, const FileLoc& loc,
+                       Diagnostics& diag, EffectSet& effects) {
+    Material bm;
+    MaterialDesc m = in;
+    bool clamped = false;
+    auto col = [&](Vec3& c, float hi) { Vec3 o = c; c = sanitize_color(c, hi); clamped |= (o != c); };
+    auto val = [&](float& v, float lo, float hi, float fb) { float o = v; v = sanitize(v, lo, hi, fb); clamped |= (o != v); };
+    col(m.base_color, 1.0f);
+    col(m.emission, std::numeric_limits<float>::max());
+    col(m.specular_color, 1e4f);
+    col(m.attenuation_color, 1.0f);
+    col(m.sheen_color, 1.0f);
+    val(m.alpha, 0.0f, 1.0f, 1.0f);
+    val(m.metallic, 0.0f, 1.0f, 0.0f);
+    val(m.roughness, 0.0f, 1.0f, 1.0f);
+    val(m.ior, 1.0f, 10.0f, 1.5f);
+    val(m.specular, 0.0f, 1.0f, 0.0f);
+    val(m.transmission, 0.0f, 1.0f, 0.0f);
+    val(m.thickness, 0.0f, std::numeric_limits<float>::max(), 0.0f);
+    if (!(m.attenuation_distance > 0.0f)) { m.attenuation_distance = kInfinity; clamped = true; }
+    val(m.clearcoat, 0.0f, 1.0f, 0.0f);
+    val(m.clearcoat_roughness, 0.0f, 1.0f, 0.0f);
+    val(m.sheen_roughness, 0.0f, 1.0f, 0.0f);
+    val(m.alpha_cutoff, 0.0f, 1.0f, 0.5f);
+    if (clamped) diag.warning(loc, "material '" + in.name + "': out-of-range or non-finite values clamped");
+    TextureSlot* slots[] = {&m.base_color_texture, &m.metallic_roughness_texture, &m.normal_texture,
+                            &m.occlusion_texture, &m.emissive_texture, &m.specular_texture,
+                            &m.specular_color_texture, &m.transmission_texture, &m.thickness_texture,
+                            &m.clearcoat_texture, &m.clearcoat_roughness_texture,
+                            &m.clearcoat_normal_texture, &m.sheen_color_texture, &m.sheen_roughness_texture};
+    bool textured = false;
+    for (TextureSlot* t : slots) {
+        if (t->texture >= 0 && static_cast<size_t>(t->texture) >= n_textures) {
+            diag.warning(loc, "material '" + in.name + "': texture index out of range, ignored");
+            t->texture = -1;
+        }
+        if (t->texcoord != 0 && t->texcoord != 1) t->texcoord = 0;
+        textured |= t->present();
+    }
+    if (textured) effects.add(Effect::Textures);
+    if (m.normal_texture.present()) effects.add(Effect::NormalMaps);
+    if (m.alpha_mode != AlphaMode::Opaque && (m.alpha < 1.0f || m.base_color_texture.present())) {
+        bm.has_alpha = true;
+        effects.add(Effect::Alpha);
+    }
+    if (m.transmission > 0.0f) effects.add(Effect::Transmission);
+    if (m.transmission > 0.0f && m.thickness > 0.0f && std::isfinite(m.attenuation_distance)) effects.add(Effect::Volumes);
+    if (m.metallic > 0.0f || m.specular > 0.0f || m.clearcoat > 0.0f) effects.add(Effect::Specular);
+    if (max_component(m.sheen_color) > 0.0f) effects.add(Effect::Sheen);
+    if (m.unlit) effects.add(Effect::Unlit);
+    bm.desc = m;
+    bm.base_color = m.base_color;
+    bm.emission = m.emission;
+    bm.two_sided_emission = m.two_sided_emission;
+    bm.is_plain_diffuse = !textured && m.metallic == 0.0f && m.specular == 0.0f && m.transmission == 0.0f &&
+                          m.clearcoat == 0.0f && max_component(m.sheen_color) == 0.0f && !m.unlit;
+    return bm;
+}
+
 }  // namespace
 
 std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, const BakeOptions& opt,
@@ -25,16 +90,15 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     RenderScene& s = *scene;
     const FileLoc loc{desc.name, 0};
 
+    // Textures first: materials refer to them.
+    s.textures_ = TextureStore(desc.images, desc.textures, diag);
     // Materials: index 0 is the default grey; scene materials follow.
     s.materials_.push_back(Material{});
-    for (const MaterialDesc& m : desc.materials) {
-        Material bm;
-        bm.base_color = sanitize_color(m.base_color, 1.0f);
-        bm.emission = sanitize_color(m.emission, std::numeric_limits<float>::max());
-        bm.two_sided_emission = m.two_sided_emission;
-        if (bm.base_color != m.base_color)
-            diag.warning(loc, "material '" + m.name + "': base colour clamped to [0,1]");
-        s.materials_.push_back(bm);
+    for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_.size(), loc, diag, s.effects_));
+    if (!desc.lights.empty()) {
+        s.effects_.add(Effect::PunctualLights);
+        diag.warning(loc, std::to_string(desc.lights.size()) +
+                              " punctual light(s) (point, spot, directional) are not rendered yet");
     }
     auto material_index = [&](MaterialId id) -> int32_t {
         return (id >= 0 && static_cast<size_t>(id) < desc.materials.size()) ? id + 1 : 0;
@@ -84,16 +148,36 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
         const bool flips = glm::determinant(Mat3d(m)) < 0.0;
         const bool has_n = mesh->normals.size() == mesh->positions.size();
         const bool has_uv = mesh->uvs.size() == mesh->positions.size();
+        const bool has_uv1 = mesh->uvs1.size() == mesh->positions.size();
+        const bool has_t = mesh->tangents.size() == mesh->positions.size();
+        const bool has_c = mesh->colors.size() == mesh->positions.size();
+        const bool has_attr = has_n || has_uv || has_uv1 || has_t || has_c;
         if (has_n) s.effects_.add(Effect::ShadingNormals);
         std::vector<Vec3> world(mesh->positions.size());
         for (size_t i = 0; i < world.size(); ++i) world[i] = Vec3(transform_point(m, Vec3d(mesh->positions[i])));
         auto base = static_cast<uint32_t>(s.shading_normals_.size());
-        if (has_n || has_uv) {
+        if (has_attr) {
+            const Mat3d lin(m);
+            const double handed = flips ? -1.0 : 1.0;
             for (size_t i = 0; i < world.size(); ++i) {
                 Vec3 n = has_n ? Vec3(glm::normalize(nm * Vec3d(mesh->normals[i]))) : Vec3(0.0f);
                 if (!is_finite(n)) n = Vec3(0.0f);
                 s.shading_normals_.push_back(n);
-                s.shading_uvs_.push_back(has_uv ? mesh->uvs[i] : Vec2(0.0f));
+                Vec2 uv = has_uv ? mesh->uvs[i] : Vec2(0.0f);
+                Vec2 uv1 = has_uv1 ? mesh->uvs1[i] : Vec2(0.0f);
+                s.shading_uvs_.push_back(std::isfinite(uv.x) && std::isfinite(uv.y) ? uv : Vec2(0.0f));
+                s.shading_uvs1_.push_back(std::isfinite(uv1.x) && std::isfinite(uv1.y) ? uv1 : Vec2(0.0f));
+                Vec4 t(0.0f);
+                if (has_t) {
+                    Vec3d tw = lin * Vec3d(Vec3(mesh->tangents[i]));
+                    double len = glm::length(tw);
+                    if (len > 0.0 && std::isfinite(len))
+                        t = Vec4(Vec3(tw / len), static_cast<float>((mesh->tangents[i].w < 0 ? -1.0 : 1.0) * handed));
+                }
+                s.shading_tangents_.push_back(t);
+                Vec4 c = has_c ? mesh->colors[i] : Vec4(1.0f);
+                if (!std::isfinite(c.x + c.y + c.z + c.w)) c = Vec4(1.0f);
+                s.shading_colors_.push_back(glm::clamp(c, Vec4(0.0f), Vec4(1.0f)));
             }
         }
         size_t bad = 0;
@@ -112,7 +196,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
                 if (glm::dot(fn, an) < 0.0f) { std::swap(i1, i2); std::swap(tv.p1, tv.p2); }
             }
             PrimInfo ti = info;
-            if (has_n || has_uv) {
+            if (has_attr) {
                 ti.v[0] = base + i0; ti.v[1] = base + i1; ti.v[2] = base + i2;
             }
             s.tris_.push_back(tv);
@@ -127,7 +211,9 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     const auto ntri = static_cast<uint32_t>(s.tris_.size());
     for (uint32_t p = 0; p < s.info_.size(); ++p) {
         const Material& mat = s.materials_[static_cast<size_t>(s.info_[p].material)];
-        if (!mat.is_emissive()) continue;
+        // Textured emitters are found by BSDF sampling only (their radiance varies over the
+        // surface, which light sampling by constant power would get wrong).
+        if (!mat.is_emissive() || mat.desc.emissive_texture.present() || mat.desc.unlit) continue;
         Light l;
         l.prim = p;
         l.emission = mat.emission;
@@ -173,8 +259,9 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 float RenderScene::intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const {
     const auto ntri = static_cast<uint32_t>(tris_.size());
     if (prim < ntri) {
+        if (prim == ray.skip_prim) return kInfinity;
         const TriangleVerts& t = tris_[prim];
-        auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2);
+        auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2, ray.skip_prim == kNoPrim);
         if (!h) return kInfinity;
         if (hit) *hit = PrimHit{h->t, prim, h->b1, h->b2, Vec3d(0.0)};
         return h->t;
@@ -194,7 +281,7 @@ struct UnitRay {
 UnitRay to_unit(const Ray& r) {
     float len = glm::length(r.d);
     if (!(len > 0.0f) || !std::isfinite(len)) return {r, 1.0f};
-    return {{r.o, r.d / len}, len};
+    return {{r.o, r.d / len, r.skip_prim}, len};
 }
 }  // namespace
 
@@ -243,6 +330,7 @@ SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ra
         const TriangleVerts& t = tris_[h.prim];
         TriangleHit th{h.t, 1.0f - h.b1 - h.b2, h.b1, h.b2};
         si.sp = triangle_point(th, t.p0, t.p1, t.p2);
+        si.sp.planar_prim = h.prim;
         si.ns = si.sp.ng;
         const PrimInfo& pi = *si.info;
         if (pi.v[0] != ~0u) {
@@ -253,6 +341,26 @@ SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ra
                 si.ns = n / len;
             }
             si.uv = th.b0 * shading_uvs_[pi.v[0]] + th.b1 * shading_uvs_[pi.v[1]] + th.b2 * shading_uvs_[pi.v[2]];
+            si.uv1 = th.b0 * shading_uvs1_[pi.v[0]] + th.b1 * shading_uvs1_[pi.v[1]] + th.b2 * shading_uvs1_[pi.v[2]];
+            si.color = th.b0 * shading_colors_[pi.v[0]] + th.b1 * shading_colors_[pi.v[1]] + th.b2 * shading_colors_[pi.v[2]];
+            Vec4 t0 = shading_tangents_[pi.v[0]], t1 = shading_tangents_[pi.v[1]], t2 = shading_tangents_[pi.v[2]];
+            if (t0.w != 0.0f && t1.w != 0.0f && t2.w != 0.0f) {
+                Vec3 tv = th.b0 * Vec3(t0) + th.b1 * Vec3(t1) + th.b2 * Vec3(t2);
+                si.tangent = Vec4(tv, t0.w);
+            } else {
+                // No authored tangents: dp/du of the triangle from its UVs.
+                Vec2 uv0 = shading_uvs_[pi.v[0]], uv1 = shading_uvs_[pi.v[1]], uv2 = shading_uvs_[pi.v[2]];
+                Vec2 d1 = uv1 - uv0, d2 = uv2 - uv0;
+                float det = d1.x * d2.y - d1.y * d2.x;
+                if (std::fabs(det) > 1e-20f) {
+                    Vec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
+                    Vec3 dpdu = (d2.y * e1 - d1.y * e2) / det;
+                    Vec3 dpdv = (d1.x * e2 - d2.x * e1) / det;
+                    // glTF's bitangent points along -v (UV origin top-left).
+                    float w = glm::dot(glm::cross(si.ns, dpdu), -dpdv) < 0.0f ? -1.0f : 1.0f;
+                    if (is_finite(dpdu)) si.tangent = Vec4(dpdu, w);
+                }
+            }
         } else {
             si.uv = {h.b1, h.b2};
         }
@@ -264,6 +372,79 @@ SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ra
     }
     (void)ray;
     return si;
+}
+
+}  // namespace ptcr
+
+namespace ptcr {
+
+float RenderScene::eval_alpha(const SurfaceInteraction& si) const {
+    const Material& mat = materials_[static_cast<size_t>(si.info->material)];
+    if (!mat.has_alpha) return 1.0f;
+    const MaterialDesc& d = mat.desc;
+    const Vec2 uvs[2] = {si.uv, si.uv1};
+    float a = d.alpha * si.color.w;
+    if (d.base_color_texture.present()) a *= textures_.eval(d.base_color_texture, uvs, true).w;
+    if (d.alpha_mode == AlphaMode::Mask) return a >= d.alpha_cutoff ? 1.0f : 0.0f;
+    return glm::clamp(a, 0.0f, 1.0f);
+}
+
+MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
+    const Material& mat = materials_[static_cast<size_t>(si.info->material)];
+    MaterialPoint mp;
+    mp.ns = si.ns;
+    mp.emission = mat.emission;
+    if (mat.is_plain_diffuse) {
+        mp.bsdf = DiffuseBsdf{mat.base_color * Vec3(si.color)};
+        return mp;
+    }
+    const MaterialDesc& d = mat.desc;
+    const Vec2 uvs[2] = {si.uv, si.uv1};
+    auto tex = [&](const TextureSlot& slot, bool srgb) {
+        return slot.present() ? textures_.eval(slot, uvs, srgb) : Vec4(1.0f);
+    };
+    Vec4 bc = tex(d.base_color_texture, true);
+    Vec3 base = d.base_color * Vec3(bc) * Vec3(si.color);
+    mp.alpha = mat.has_alpha ? eval_alpha(si) : 1.0f;
+    if (d.emissive_texture.present()) mp.emission *= Vec3(tex(d.emissive_texture, true));
+    if (d.unlit) {
+        mp.unlit = true;
+        mp.emission = base;
+        return mp;
+    }
+    // Normal map in the tangent frame (T, B = (N x T) w, N).
+    if (d.normal_texture.present() && si.tangent.w != 0.0f) {
+        Vec3 n = si.ns;
+        Vec3 t = Vec3(si.tangent) - n * glm::dot(n, Vec3(si.tangent));
+        float tl = glm::length(t);
+        if (tl > 1e-12f && std::isfinite(tl)) {
+            t /= tl;
+            Vec3 b = glm::cross(n, t) * si.tangent.w;
+            Vec3 c = Vec3(tex(d.normal_texture, false)) * 2.0f - Vec3(1.0f);
+            c.x *= d.normal_texture.scale;
+            c.y *= d.normal_texture.scale;
+            Vec3 nm = c.x * t + c.y * b + c.z * n;
+            float nl = glm::length(nm);
+            if (nl > 1e-12f && std::isfinite(nl)) mp.ns = nm / nl;
+        }
+    }
+    PbrParams p;
+    p.base_color = glm::clamp(base, Vec3(0.0f), Vec3(1.0f));
+    Vec4 mr = tex(d.metallic_roughness_texture, false);
+    p.metallic = glm::clamp(d.metallic * mr.z, 0.0f, 1.0f);
+    p.roughness = glm::clamp(d.roughness * mr.y, 0.0f, 1.0f);
+    p.ior = d.ior;
+    p.specular = glm::clamp(d.specular * tex(d.specular_texture, false).w, 0.0f, 1.0f);
+    p.specular_color = d.specular_color * Vec3(tex(d.specular_color_texture, true));
+    p.transmission = glm::clamp(d.transmission * tex(d.transmission_texture, false).x, 0.0f, 1.0f);
+    p.thin_walled = !(d.thickness > 0.0f);
+    p.clearcoat = glm::clamp(d.clearcoat * tex(d.clearcoat_texture, false).x, 0.0f, 1.0f);
+    p.clearcoat_roughness = glm::clamp(d.clearcoat_roughness * tex(d.clearcoat_roughness_texture, false).y, 0.0f, 1.0f);
+    p.sheen_color = glm::clamp(d.sheen_color * Vec3(tex(d.sheen_color_texture, true)), Vec3(0.0f), Vec3(1.0f));
+    p.sheen_roughness = glm::clamp(d.sheen_roughness * tex(d.sheen_roughness_texture, false).w, 0.0f, 1.0f);
+    mp.two_sided = !(p.transmission > 0.0f && !p.thin_walled);
+    mp.bsdf = PbrBsdf(p);
+    return mp;
 }
 
 }  // namespace ptcr

@@ -13,6 +13,7 @@
 #include "renderer/lights.h"
 #include "renderer/material.h"
 #include "renderer/sphere.h"
+#include "renderer/texture.h"
 
 namespace ptcr {
 
@@ -30,11 +31,24 @@ struct PrimInfo {
 /// Everything known about a ray's closest hit, in world space.
 struct SurfaceInteraction {
     SurfacePoint sp;   ///< point, error bound, geometric normal (as authored, not flipped)
-    Vec3 ns{0.0f};     ///< shading normal, on the same side as sp.ng
+    Vec3 ns{0.0f};     ///< interpolated shading normal (not normal-mapped)
     Vec2 uv{0.0f};
+    Vec2 uv1{0.0f};
+    Vec4 tangent{0.0f};  ///< xyz world tangent along +u, w handedness; zero when unknown
+    Vec4 color{1.0f};    ///< vertex colour (linear RGBA)
     float t = 0.0f;
     uint32_t prim = 0;
     const PrimInfo* info = nullptr;
+};
+
+/// The material evaluated at a surface point: textures applied, normal map resolved.
+struct MaterialPoint {
+    BsdfVariant bsdf{DiffuseBsdf{Vec3(0.8f)}};
+    Vec3 ns{0.0f, 0.0f, 1.0f};  ///< shading normal after normal mapping
+    Vec3 emission{0.0f};        ///< front-side emitted radiance
+    float alpha = 1.0f;         ///< coverage in [0,1] (1 for opaque materials)
+    bool unlit = false;         ///< emits its base colour, scatters nothing
+    bool two_sided = true;      ///< shade both sides (false: volumetric, keeps outward normal)
 };
 
 /// Options that change how a scene is baked (not what it contains).
@@ -56,6 +70,11 @@ public:
     bool occluded(const Ray& ray, float t_max) const;
 
     const Material& material(int32_t id) const { return materials_[static_cast<size_t>(id)]; }
+    /// Evaluates the hit's material: textures, vertex colour, normal map, alpha.
+    MaterialPoint eval_material(const SurfaceInteraction& si) const;
+    /// Coverage of the surface at a hit (alpha mask / blend), without building a BSDF.
+    float eval_alpha(const SurfaceInteraction& si) const;
+    const TextureStore& textures() const { return textures_; }
     const std::vector<Light>& lights() const { return lights_; }
     const LightSampler& light_sampler() const { return light_sampler_; }
     const Vec3& background() const { return background_; }
@@ -82,8 +101,12 @@ private:
     std::vector<TriangleVerts> tris_;
     std::vector<SphereShape> spheres_;
     std::vector<PrimInfo> info_;  ///< triangles first, then spheres
-    std::vector<Vec3> shading_normals_;
+    std::vector<Vec3> shading_normals_;  ///< per vertex, zero when the mesh has none
     std::vector<Vec2> shading_uvs_;
+    std::vector<Vec2> shading_uvs1_;
+    std::vector<Vec4> shading_tangents_;  ///< zero when the mesh has none
+    std::vector<Vec4> shading_colors_;
+    TextureStore textures_;
     std::vector<Material> materials_;
     std::vector<Light> lights_;
     LightSampler light_sampler_;

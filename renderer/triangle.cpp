@@ -10,7 +10,7 @@ Vec3 permute(const Vec3& v, int x, int y, int z) { return {v[x], v[y], v[z]}; }
 }  // namespace
 
 std::optional<TriangleHit> intersect_triangle(const Ray& ray, float t_max, const Vec3& p0,
-                                              const Vec3& p1, const Vec3& p2) {
+                                              const Vec3& p1, const Vec3& p2, bool conservative_t) {
     // Degenerate triangles have no surface.
     Vec3 c = glm::cross(p2 - p0, p1 - p0);
     if (glm::dot(c, c) == 0.0f) return std::nullopt;
@@ -52,7 +52,10 @@ std::optional<TriangleHit> intersect_triangle(const Ray& ray, float t_max, const
     float b0 = e0 * inv_det, b1 = e1 * inv_det, b2 = e2 * inv_det;
     float t = t_scaled * inv_det;
 
-    // Make sure t is conservatively greater than zero (bound on its rounding error).
+    // Make sure t is conservatively greater than zero (bound on its rounding error), unless the
+    // caller relaxes this for a ray spawned with an error-bounded offset from a triangle it
+    // skips (see ray.h): the bound would otherwise discard true hits on a neighbouring surface
+    // within it, such as the adjacent wall at the inside corner of a box.
     float max_zt = max_component(glm::abs(Vec3(p0t.z, p1t.z, p2t.z)));
     float delta_z = gamma_bound(3) * max_zt;
     float max_xt = max_component(glm::abs(Vec3(p0t.x, p1t.x, p2t.x)));
@@ -63,7 +66,7 @@ std::optional<TriangleHit> intersect_triangle(const Ray& ray, float t_max, const
     float max_e = max_component(glm::abs(Vec3(e0, e1, e2)));
     float delta_t = 3.0f * (gamma_bound(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) *
                     std::fabs(inv_det);
-    if (t <= delta_t) return std::nullopt;
+    if (t <= (conservative_t ? delta_t : 0.0f)) return std::nullopt;
     return TriangleHit{t, b0, b1, b2};
 }
 

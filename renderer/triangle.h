@@ -16,8 +16,10 @@ struct TriangleHit {
 /// missed (no cracks) and t is conservatively positive. Degenerate triangles never hit.
 /// The error bound on t assumes |ray.d| is about 1 (it mixes world and t units): pass unit
 /// directions, as RenderScene does, or short segments are rejected as self-intersections.
+/// `conservative_t` = false accepts any t > 0 (for rays spawned off a triangle they skip).
 std::optional<TriangleHit> intersect_triangle(const Ray& ray, float t_max, const Vec3& p0,
-                                              const Vec3& p1, const Vec3& p2);
+                                              const Vec3& p1, const Vec3& p2,
+                                              bool conservative_t = true);
 
 /// The hit point from barycentrics with its absolute error bound.
 inline SurfacePoint triangle_point(const TriangleHit& h, const Vec3& p0, const Vec3& p1,

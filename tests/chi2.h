@@ -96,22 +96,45 @@ inline Chi2Result chi2_test(const std::function<std::optional<Vec3>(int)>& sampl
     // Integrate the pdf over each cell (uniform in z = cos theta and phi: dA = dz dphi).
     double total = 0.0;
     const double dz = zr / nt, dphi = 2 * M_PI / np;
-    for (int t = 0; t < nt; ++t)
+    // Each cell is integrated with substeps uniform in theta (weighted by sin theta), which
+    // resolves narrow peaks at the pole far better than steps uniform in z.
+    const int sub_t = 2 * o.substeps;
+    for (int t = 0; t < nt; ++t) {
+        const double z_hi = 1.0 - t * dz, z_lo = 1.0 - (t + 1) * dz;
+        const double th0 = std::acos(std::clamp(z_hi, -1.0, 1.0)), th1 = std::acos(std::clamp(z_lo, -1.0, 1.0));
+        const double dth = (th1 - th0) / sub_t;
         for (int p = 0; p < np; ++p) {
             double acc = 0.0;
-            for (int a = 0; a < o.substeps; ++a)
+            for (int a = 0; a < sub_t; ++a) {
+                const double th = th0 + (a + 0.5) * dth;
+                const double z = std::cos(th), r = std::sin(th);
                 for (int b = 0; b < o.substeps; ++b) {
-                    double z = 1.0 - (t + (a + 0.5) / o.substeps) * dz;
                     double phi = (p + (b + 0.5) / o.substeps) * dphi;
-                    double r = std::sqrt(std::max(0.0, 1 - z * z));
                     Vec3 local(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
-                    acc += pdf(local.x * t0 + local.y * t1 + local.z * ax);
+                    acc += pdf(local.x * t0 + local.y * t1 + local.z * ax) * r;
                 }
-            double integral = acc / (o.substeps * o.substeps) * dz * dphi;
+            }
+            double integral = acc * dth * (dphi / o.substeps);
             expected[static_cast<size_t>(t * np + p)] = integral * o.samples;
             total += integral;
         }
-    if (o.z_min > -1.0) expected[static_cast<size_t>(nt * np)] = std::max(0.0, 1.0 - total) * o.samples;
+    }
+    // The rest of the sphere, outside the zoomed cone, integrated on its own coarser grid.
+    if (o.z_min > -1.0) {
+        const int rz = 128, rp = 64;
+        const double rdz = (o.z_min + 1.0) / rz, rdp = 2 * M_PI / rp;
+        double acc = 0.0;
+        for (int a = 0; a < rz; ++a)
+            for (int b = 0; b < rp; ++b) {
+                double z = o.z_min - (a + 0.5) * rdz, phi = (b + 0.5) * rdp;
+                double r = std::sqrt(std::max(0.0, 1 - z * z));
+                Vec3 local(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
+                acc += pdf(local.x * t0 + local.y * t1 + local.z * ax);
+            }
+        double rest = acc * rdz * rdp;
+        expected[static_cast<size_t>(nt * np)] = rest * o.samples;
+        total += rest;
+    }
     Chi2Result res;
     res.pdf_integral = total;
     // Samples where the pdf is zero are a hard failure (a few in 10^6 may land exactly on a

@@ -132,6 +132,26 @@ TEST_CASE("Spawned rays do not re-intersect the triangle they leave", "[geometry
     }
 }
 
+TEST_CASE("Rays leaving one triangle of a flat quad never hit its coplanar neighbour", "[geometry][watertight]") {
+    for (const Placement& pl : kPlacements) {
+        auto scene = bake_object(ShapeKind::Quad, nullptr,
+                                 translation_matrix(Vec3d(pl.offset)) * scale_matrix(Vec3d(pl.scale)));
+        test::Rng rng(29);
+        int hits = 0;
+        for (int i = 0; i < 20000; ++i) {
+            // Aim at points near the shared diagonal from above and below, leave in any direction.
+            float a = rng.uniform(-1, 1);
+            Vec3 target = pl.offset + pl.scale * Vec3(a + rng.uniform(-1e-3f, 1e-3f), 0.0f, a);
+            Vec3 o = target + pl.scale * Vec3(rng.uniform(-1, 1), rng.uniform() < 0.5f ? 1.0f : -1.0f, rng.uniform(-1, 1));
+            auto h = scene->intersect({o, target - o});
+            if (!h) continue;
+            if (scene->intersect(spawn_ray(h->sp, rng.unit_vector()))) ++hits;
+        }
+        INFO("scale " << pl.scale << " offset " << pl.offset.x);
+        REQUIRE(hits == 0);
+    }
+}
+
 TEST_CASE("Far geometry is visible: no maximum ray distance", "[geometry]") {
     for (float dist : {1e5f, 1e7f, 1e9f}) {
         auto scene = bake_object(ShapeKind::Sphere, nullptr,

@@ -71,6 +71,27 @@ TEST_CASE("Furnace through --background: albedo 0.5 gives 0.5 on the sphere", "[
     CHECK(sigma < 0.01);
 }
 
+TEST_CASE("Furnace: a smooth glass sphere under a uniform environment renders 1", "[render][furnace]") {
+    SceneDesc desc = make_furnace_scene(1.0f);
+    MaterialDesc glass;
+    glass.name = "glass";
+    glass.base_color = Vec3(1.0f);
+    glass.transmission = 1.0f;
+    glass.thickness = 1.0f;  // a volume: refraction in and out
+    glass.roughness = 0.0f;
+    glass.ior = 1.5f;
+    desc.materials[0] = glass;
+    FilmSnapshot s = render(desc, 32, 32, 64);
+    double sum = 0;
+    for (float v : s.rgb) sum += double(v);
+    double mean = sum / double(s.rgb.size());
+    INFO("mean " << mean);
+    // Every path ends in the environment with weight exactly 1 (R + T = 1 at each interface,
+    // radiance scaling cancels on exit); Russian roulette only adds noise.
+    CHECK(mean == Approx(1.0).epsilon(0.01));
+    for (float v : s.rgb) CHECK(v < 1.5f);
+}
+
 TEST_CASE("Light leaks: a closed box lit only from outside is exactly black inside", "[render][leak]") {
     // Offset 1e4 with scale 1e2: far from the origin. (With geometry much smaller than its
     // distance from the origin, e.g. scale 1 at 1e4, hit points at inner corners can round

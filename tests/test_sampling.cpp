@@ -31,14 +31,14 @@ TEST_CASE("Cosine hemisphere and diffuse BSDF sampling match their pdf", "[chi2]
         for (float woz : wo_z) {
             Frame f = Frame::from_z(n);
             Vec3 wo = f.from_local(glm::normalize(Vec3(std::sqrt(1 - woz * woz), 0, woz)));
-            Bsdf bsdf(DiffuseBsdf{Vec3(0.7f)}, n, n, wo);
+            Bsdf bsdf(DiffuseBsdf{Vec3(0.7f)}, n, n, wo, true);
             IndependentSampler s(5);
             test::Chi2Options o;
             o.num_tests = tests;
             auto r = test::chi2_test(
                 [&](int i) -> std::optional<Vec3> {
                     s.start(1, static_cast<uint64_t>(i));
-                    auto bs = bsdf.sample(wo, s.get2d());
+                    auto bs = bsdf.sample(wo, s.get2d(), 0.5f);
                     if (!bs) return std::nullopt;
                     // eval and pdf agree with what sample returned
                     REQUIRE(bs->pdf == Approx(bsdf.pdf(wo, bs->wi)).epsilon(1e-4));
@@ -58,18 +58,18 @@ TEST_CASE("Diffuse BSDF is reciprocal and energy conserving", "[sampling]") {
     for (int i = 0; i < 1000; ++i) {
         Vec3 a = rng.unit_vector(), b = rng.unit_vector();
         a.z = std::fabs(a.z); b.z = std::fabs(b.z);
-        Bsdf ba(DiffuseBsdf{Vec3(0.9f)}, n, n, a);
-        Bsdf bb(DiffuseBsdf{Vec3(0.9f)}, n, n, b);
+        Bsdf ba(DiffuseBsdf{Vec3(0.9f)}, n, n, a, true);
+        Bsdf bb(DiffuseBsdf{Vec3(0.9f)}, n, n, b, true);
         REQUIRE(ba.eval(a, b) == bb.eval(b, a));
     }
     // Albedo: integral of f cos over the hemisphere equals the albedo.
-    Bsdf bsdf(DiffuseBsdf{Vec3(0.9f)}, n, n, n);
+    Bsdf bsdf(DiffuseBsdf{Vec3(0.9f)}, n, n, n, true);
     IndependentSampler s(9);
     double sum = 0;
     const int N = 200000;
     for (int i = 0; i < N; ++i) {
         s.start(0, static_cast<uint64_t>(i));
-        auto bs = bsdf.sample(n, s.get2d());
+        auto bs = bsdf.sample(n, s.get2d(), 0.5f);
         REQUIRE(bs);
         sum += double(bs->f.x * bsdf.abs_cos(bs->wi) / bs->pdf);
     }
