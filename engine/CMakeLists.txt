@@ -7,9 +7,14 @@ add_library(ptcr_engine STATIC
   scene_loader.cpp
   image.cpp
   loaders/gltf_loader.cpp
+  loaders/gltf_accessor.cpp
+  loaders/gltf_material.cpp
+  loaders/gltf_mesh.cpp
+  loaders/gltf_scene.cpp
   loaders/obj_loader.cpp
 )
 target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
           nlohmann_json::nlohmann_json)
+target_compile_definitions(ptcr_engine PRIVATE PTCR_GLTF_SPLIT_SOURCES)

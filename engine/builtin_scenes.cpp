@@ -1,5 +1,7 @@
 #include "engine/builtin_scenes.h"
 
+#include <algorithm>
+
 #include "engine/mesh_shapes.h"
 
 namespace ptcr {
@@ -9,6 +11,7 @@ const std::vector<BuiltinSceneInfo>& builtin_scenes() {
         {"cornell", "the classic Cornell box (measured geometry and colours) with its area light"},
         {"furnace", "white furnace: a diffuse sphere of albedo 1 under a uniform environment of 1"},
         {"furnace-half", "a diffuse sphere of albedo 0.5 under a uniform environment of 1"},
+        {"materials", "material chart: rows of metal, plastic, glass, coated and sheen spheres by roughness"},
     };
     return kScenes;
 }
@@ -17,6 +20,7 @@ std::optional<SceneDesc> make_builtin_scene(const std::string& name) {
     if (name == "cornell") return make_cornell_box();
     if (name == "furnace") return make_furnace_scene(1.0f);
     if (name == "furnace-half") return make_furnace_scene(0.5f);
+    if (name == "materials") return make_material_chart();
     return std::nullopt;
 }
 
@@ -101,6 +105,73 @@ SceneDesc make_cornell_box() {
     cam.aspect = 1.0;
     s.add_camera(cam);
     s.background.color = Vec3(0.0f);
+    return s;
+}
+
+SceneDesc make_material_chart() {
+    SceneDesc s;
+    s.name = "materials";
+    const int cols = 6;
+    const float rough[cols] = {0.0f, 0.1f, 0.25f, 0.45f, 0.7f, 1.0f};
+    auto sphere = [&](MaterialDesc m, double x, double y) {
+        ObjectDesc o;
+        o.name = m.name;
+        o.shape = ShapeKind::Sphere;
+        o.material = s.add_material(std::move(m));
+        o.transform = compose_trs({x, y, 0.0}, {0, 0, 0}, Vec3d(0.42));
+        s.add_object(o);
+    };
+    for (int row = 0; row < 5; ++row)
+        for (int c = 0; c < cols; ++c) {
+            MaterialDesc m;
+            m.roughness = rough[c];
+            m.specular = 1.0f;
+            switch (row) {
+                case 0: m.name = "gold"; m.metallic = 1.0f; m.base_color = {1.0f, 0.78f, 0.34f}; break;
+                case 1: m.name = "red plastic"; m.base_color = {0.7f, 0.05f, 0.04f}; break;
+                case 2: m.name = "glass"; m.base_color = {0.95f, 0.98f, 1.0f}; m.transmission = 1.0f; m.thickness = 1.0f; break;
+                case 3: m.name = "clearcoat over blue"; m.base_color = {0.05f, 0.15f, 0.6f}; m.roughness = 0.6f;
+                        m.clearcoat = 1.0f; m.clearcoat_roughness = rough[c]; break;
+                default: m.name = "sheen cloth"; m.base_color = {0.3f, 0.05f, 0.1f}; m.specular = 0.0f;
+                         m.sheen_color = {1.0f, 0.6f, 0.7f}; m.sheen_roughness = std::max(0.1f, rough[c]); break;
+            }
+            m.name += " r" + std::to_string(rough[c]).substr(0, 4);
+            sphere(m, (c - 2.5) * 1.0, (2 - row) * 1.0 + 0.5);
+        }
+    // A checker floor (the seed's checker texture) and a large soft light above and in front.
+    TextureDesc checker;
+    checker.name = "checker";
+    checker.kind = TextureDesc::Kind::Checker;
+    checker.checker_a = Vec3(0.8f);
+    checker.checker_b = Vec3(0.25f);
+    checker.checker_scale = 12.0f;
+    TextureId ct = s.add_texture(checker);
+    MaterialDesc floor = diffuse_material("checker floor", Vec3(1.0f));
+    floor.base_color_texture.texture = ct;
+    ObjectDesc f;
+    f.name = "floor";
+    f.shape = ShapeKind::Quad;
+    f.material = s.add_material(floor);
+    f.transform = compose_trs({0, -2.0, 0}, {0, 0, 0}, {8, 1, 8});
+    s.add_object(f);
+    ObjectDesc back = f;
+    back.name = "backdrop";
+    back.transform = compose_trs({0, 2, -1.5}, {90, 0, 0}, {8, 1, 4});
+    s.add_object(back);
+    ObjectDesc lamp;
+    lamp.name = "softbox";
+    lamp.shape = ShapeKind::Quad;
+    lamp.material = s.add_material(diffuse_material("softbox", Vec3(0.0f), Vec3(6.0f)));
+    lamp.transform = compose_trs({0, 5, 4}, {-150, 0, 0}, {4, 1, 1.5});
+    s.add_object(lamp);
+    s.background.color = Vec3(0.25f, 0.3f, 0.4f);
+    CameraDesc cam;
+    cam.name = "front";
+    cam.position = {0, 0.5, 9.5};
+    cam.target = {0, 0.5, 0};
+    cam.vfov_deg = 36;
+    cam.aspect = 1.3;
+    s.add_camera(cam);
     return s;
 }
 

@@ -20,6 +20,8 @@ std::optional<SceneDesc> make_builtin_scene(const std::string& name);
 
 /// The classic Cornell box (the measured Cornell data, in metres) with its ceiling light.
 SceneDesc make_cornell_box();
+/// A chart of the material model: metal, plastic, glass, clearcoat and sheen by roughness.
+SceneDesc make_material_chart();
 /// A diffuse sphere of the given albedo under a uniform white environment: a furnace.
 SceneDesc make_furnace_scene(float albedo);
 

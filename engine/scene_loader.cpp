@@ -15,6 +15,18 @@ namespace ptcr {
 namespace {
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 
+// Model files often come without any light: preview them under a uniform white environment
+// rather than render black.
+void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec) {
+    bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f;
+    // Untextured emitters are light sources; emissive textures (glowing details) are not.
+    for (const MaterialDesc& m : s.materials)
+        lit = lit || (max_component(m.emission) > 0.0f && !m.emissive_texture.present());
+    if (lit) return;
+    s.background.color = Vec3(1.0f);
+    d.info({spec, 0}, "the scene has no lights: using a uniform white environment (--background sets another)");
+}
+
 std::string known_builtins() {
     std::string s;
     for (const auto& b : builtin_scenes()) s += (s.empty() ? "" : ", ") + b.name;
@@ -45,8 +57,11 @@ LoadResult load_scene(const std::string& spec) {
     }
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".gltf" || ext == ".glb") return load_gltf(spec);
-    if (ext == ".obj") return load_obj(spec);
+    if (ext == ".gltf" || ext == ".glb" || ext == ".obj") {
+        r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        return r;
+    }
     r.diagnostics.error({spec, 0}, "unsupported scene format '" + ext +
                                        "' (supported: .gltf, .glb, .obj, builtin:NAME)");
     return r;

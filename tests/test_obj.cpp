@@ -1,5 +1,6 @@
 // Tests for the Wavefront OBJ + MTL importer (engine/loaders/obj_loader.cpp). Every input is
 // written by the test into its own temporary directory; nothing depends on files outside it.
+#include <stb_image_write.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -81,6 +82,16 @@ LoadResult load_text(const TempDir& dir, const std::string& obj, const std::stri
                      const std::string& name = "model.obj") {
     if (!mtl.empty()) dir.write("m.mtl", mtl);
     return load_obj(dir.write(name, obj));
+}
+
+/// Writes a w x h PNG with `c` channels, every pixel `px`.
+std::string write_png(const TempDir& dir, const std::string& name, int w, int h, int c,
+                      std::vector<uint8_t> px) {
+    std::vector<uint8_t> data;
+    for (int i = 0; i < w * h; ++i) data.insert(data.end(), px.begin(), px.end());
+    std::string path = (dir.path() / name).string();
+    REQUIRE(stbi_write_png(path.c_str(), w, h, c, data.data(), w * c));
+    return path;
 }
 
 bool approx(const Vec3& a, const Vec3& b, float eps = 1e-5f) { return glm::length(a - b) <= eps; }
@@ -458,6 +469,49 @@ TEST_CASE("obj: map_d becomes the base colour alpha (cut-out)", "[obj]") {
     CHECK(veil.base_color_texture.present());
 }
 
+TEST_CASE("obj: real texture files are decoded and packed", "[obj]") {
+    TempDir dir;
+    write_png(dir, "albedo.png", 2, 2, 3, {200, 100, 50});
+    write_png(dir, "mask.png", 4, 4, 1, {77});
+    write_png(dir, "rough.png", 2, 2, 1, {64});
+    write_png(dir, "metal.png", 4, 4, 3, {255, 255, 255});
+    write_png(dir, "bumpy_normals.png", 4, 4, 3, {128, 128, 255});
+    write_png(dir, "height.png", 4, 4, 1, {128});
+    LoadResult r =
+        load_text(dir, "mtllib m.mtl\n" + kTri + "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n",
+                  "newmtl a\nKd 1 1 1\nmap_Kd albedo.png\nmap_d mask.png\n"
+                  "map_Pr rough.png\nmap_Pm metal.png\nmap_Bump bumpy_normals.png\n"
+                  "newmtl b\nmap_Bump height.png\n");
+    REQUIRE(r.scene);
+    INFO(dump(r));
+    const SceneDesc& s = *r.scene;
+    auto image_of = [&](const TextureSlot& slot) -> const Image& {
+        REQUIRE(slot.present());
+        return s.images[static_cast<size_t>(s.textures[static_cast<size_t>(slot.texture)].image)];
+    };
+    const MaterialDesc& a = material_named(s, "a");
+    const Image& base = image_of(a.base_color_texture);  // albedo RGB + mask as alpha
+    REQUIRE(base.channels == 4);
+    CHECK(base.width == 4);
+    CHECK(base.u8[0] == 200);
+    CHECK(base.u8[1] == 100);
+    CHECK(base.u8[2] == 50);
+    CHECK(base.u8[3] == 77);
+    CHECK(a.alpha_mode == AlphaMode::Mask);
+    const Image& mr = image_of(a.metallic_roughness_texture);  // G = roughness, B = metallic
+    REQUIRE(mr.channels == 3);
+    CHECK(mr.width == 4);
+    CHECK(mr.u8[1] == 64);
+    CHECK(mr.u8[2] == 255);
+    const Image& normal = image_of(a.normal_texture);  // looks like a normal map: used
+    CHECK(normal.width == 4);
+    CHECK(normal.u8[2] == 255);
+    CHECK_FALSE(material_named(s, "b").normal_texture.present());  // grey: a height map
+    CHECK(find_diag(r, Severity::Warning, "'height.png' is a height (bump) map"));
+    for (const Image& img : s.images) CHECK(img.name.find("height.png") == std::string::npos);
+    CHECK_FALSE(find_diag(r, Severity::Warning, "placeholder"));
+}
+
 TEST_CASE("obj: bump maps are ignored unless they are normal maps", "[obj]") {
     TempDir dir;
     LoadResult r =
@@ -500,6 +554,15 @@ TEST_CASE("obj: malformed statements and bad indices give diagnostics, not crash
         const MeshDesc& m = r.scene->meshes[0];
         for (uint32_t i : m.indices) CHECK(i < m.positions.size());
         CHECK(triangle_count(*r.scene) >= 3);
+    }
+    SECTION("a quad with an out-of-range index") {
+        LoadResult r = load_text(dir, kTri + "f 1 2 3\nf 1 2 3 50\n");
+        REQUIRE(r.scene);
+        INFO(dump(r));
+        CHECK(triangle_count(*r.scene) == 1);
+        const Diagnostic* d = find_diag(r, Severity::Warning, "1 face with out-of-range");
+        REQUIRE(d);
+        CHECK(d->loc.line == 5);
     }
     SECTION("missing coordinates and degenerate faces") {
         LoadResult r = load_text(dir, kTri + "v 1 1\nf 1 2 3\nf 1 2\nf 2 3 4\n");
