@@ -73,6 +73,11 @@ struct MaterialDesc {
     Vec3 base_color{0.8f};  ///< linear RGB (glTF baseColorFactor.rgb)
     Vec3 emission{0.0f};    ///< emissive factor x emissive strength (front side only)
     bool two_sided_emission = false;
+    /// Emitted radiance falls off with |cos| to the surface normal (PTCR 2.0's "Dir. light":
+    /// brightest head-on); false = a Lambertian (uniform radiance) emitter.
+    bool cosine_emission = false;
+    /// Colour of metals at grazing angles (Schlick f90; PTCR 2.0's edge tint). 1 = glTF.
+    Vec3 edge_tint{1.0f};
 
     float alpha = 1.0f;  ///< baseColorFactor.a
     TextureSlot base_color_texture;  ///< sRGB; RGB multiplies base_color, A multiplies alpha

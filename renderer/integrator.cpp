@@ -25,7 +25,7 @@ float shadow_transmittance(const RenderScene& scene, Ray ray, float t_max) {
         // Continue from the hit towards the same end point.
         Vec3 end = ray.o + ray.d * t_max;
         Vec3 o = offset_ray_origin(si->sp, ray.d);
-        ray = {o, end - o};
+        ray = {o, end - o, si->sp.planar_prim, ray.skip_prim_end};
         t_max = 1.0f;
     }
     return 0.0f;
@@ -84,8 +84,10 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         // Emission found by BSDF sampling, weighted against light sampling when the emitter
         // is a sampled light.
         if (mat.is_emissive()) {
-            bool front = mat.two_sided_emission || glm::dot(si->sp.ng, wo) > 0;
+            float cos_e = glm::dot(si->sp.ng, wo);
+            bool front = mat.two_sided_emission || cos_e > 0;
             Vec3 le = front ? mp.emission : Vec3(0.0f);
+            if (mat.desc.cosine_emission) le *= std::fabs(cos_e);
             if (si->info->light < 0 || depth == 0 || specular_bounce) {
                 L += beta * le;
             } else if (le != Vec3(0.0f)) {

@@ -8,7 +8,9 @@
 namespace ptcr {
 
 double Light::power() const {
-    return (two_sided ? 2.0 : 1.0) * M_PI * area * double(luminance(emission));
+    // Radiance L over a hemisphere: pi L per unit area, or 2 pi L / 3 when it scales with cos.
+    const double per_area = cosine ? 2.0 * M_PI / 3.0 : M_PI;
+    return (two_sided ? 2.0 : 1.0) * per_area * area * double(luminance(emission));
 }
 
 void LightSampler::build(const std::vector<Light>& lights) {
@@ -19,8 +21,9 @@ void LightSampler::build(const std::vector<Light>& lights) {
 }
 
 Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
-    if (!light.two_sided && glm::dot(ng, w) <= 0.0f) return Vec3(0.0f);
-    return light.emission;
+    float c = glm::dot(ng, w) / std::max(glm::length(w), 1e-30f);
+    if (!light.two_sided && c <= 0.0f) return Vec3(0.0f);
+    return light.cosine ? light.emission * std::fabs(c) : light.emission;
 }
 
 namespace {

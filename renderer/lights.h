@@ -21,6 +21,7 @@ struct Light {
     uint32_t prim = 0;   ///< primitive id in the render scene
     Vec3 emission{0.0f};
     bool two_sided = false;
+    bool cosine = false;  ///< radiance scales with |cos| to the normal
     double area = 0.0;
     double power() const;
 };

@@ -14,7 +14,7 @@ float max3(const Vec3& c) { return std::max(c.x, std::max(c.y, c.z)); }
 
 PbrBsdf::PbrBsdf(const PbrParams& p)
     : p_(p),
-      metal_{GgxDistribution(p.roughness * p.roughness), p.base_color, Vec3(1.0f)},
+      metal_{GgxDistribution(p.roughness * p.roughness), p.base_color, p.edge_tint},
       spec_{GgxDistribution(p.roughness * p.roughness), Vec3(0.0f), Vec3(0.0f)},
       coat_{GgxDistribution(p.clearcoat_roughness * p.clearcoat_roughness), Vec3(0.04f), Vec3(1.0f)},
       glass_{GgxDistribution(p.roughness * p.roughness), p.ior, glm::sqrt(p.base_color)},
@@ -29,7 +29,7 @@ PbrBsdf::PbrBsdf(const PbrParams& p)
     spec_avg_ = t.ggx_avg_albedo(r, spec_f0_, spec_f90_);
     e1_avg_ = t.ggx_avg_a(r) + t.ggx_avg_b(r);
     // Kulla-Conty: Fresnel average of Schlick (f0 + (1 - f0) / 21) and the compensation colour.
-    Vec3 f_avg = p.base_color + (Vec3(1.0f) - p.base_color) / 21.0f;
+    Vec3 f_avg = p.base_color + (p.edge_tint - p.base_color) / 21.0f;
     metal_fms_ = f_avg * f_avg * e1_avg_ / (Vec3(1.0f) - f_avg * (1.0f - e1_avg_));
     metal_w_ = p.metallic;
     dielectric_w_ = (1.0f - p.metallic) * (1.0f - p.transmission);
@@ -89,7 +89,7 @@ void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
     const Vec3 es = t.ggx_albedo(mu, r, spec_f0_, spec_f90_);
     pr[kSheen] = e_sh;
     pr[kCoat] = std::max(0.0f, s_sh) * e_cc;
-    pr[kMetal] = sb * metal_w_ * lum(t.ggx_albedo(mu, r, p_.base_color, Vec3(1.0f)));
+    pr[kMetal] = sb * metal_w_ * lum(t.ggx_albedo(mu, r, p_.base_color, p_.edge_tint));
     pr[kMetalMs] = metal_.dist.effectively_smooth() ? 0.0f : sb * metal_w_ * lum(metal_fms_) * std::max(0.0f, 1.0f - e1);
     pr[kSpec] = sb * dielectric_w_ * lum(es);
     pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));

@@ -27,6 +27,7 @@ namespace ptcr {
 struct PbrParams {
     Vec3 base_color{0.8f};
     float metallic = 0.0f;
+    Vec3 edge_tint{1.0f};  ///< f90 of the conductor
     float roughness = 1.0f;  ///< perceptual; alpha = roughness^2
     float ior = 1.5f;
     float specular = 0.0f;   ///< KHR_materials_specular factor (f90 of the dielectric layer)

@@ -22,6 +22,7 @@ struct Ray {
     Vec3 o{0.0f};
     Vec3 d{0.0f, 0.0f, 1.0f};  ///< not necessarily normalized
     uint32_t skip_prim = kNoPrim;  ///< a planar primitive the ray leaves and must not re-hit
+    uint32_t skip_prim_end = kNoPrim;  ///< shadow rays: the planar primitive they end on
 };
 
 /// A surface point with its error bound: the true point lies in [p - error, p + error].
@@ -57,7 +58,9 @@ inline Ray spawn_ray(const SurfacePoint& sp, const Vec3& w) {
 inline Ray spawn_ray_to(const SurfacePoint& from, const SurfacePoint& to) {
     Vec3 pf = offset_ray_origin(from, to.p - from.p);
     Vec3 pt = offset_ray_origin(to, pf - to.p);
-    return {pf, pt - pf, from.planar_prim};
+    // The target's own triangle cannot block a segment ending on it; testing it anyway would
+    // let rounding of t near 1 wrongly occlude the light.
+    return {pf, pt - pf, from.planar_prim, to.planar_prim};
 }
 
 /// A segment from `from` towards a point `to` that lies on no surface (e.g. a point light).

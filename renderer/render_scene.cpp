@@ -35,6 +35,7 @@ Material bake_material(const MaterialDesc& in, size_t n_textures, const FileLoc&
     col(m.specular_color, 1e4f);
     col(m.attenuation_color, 1.0f);
     col(m.sheen_color, 1.0f);
+    col(m.edge_tint, 1.0f);
     val(m.alpha, 0.0f, 1.0f, 1.0f);
     val(m.metallic, 0.0f, 1.0f, 0.0f);
     val(m.roughness, 0.0f, 1.0f, 1.0f);
@@ -218,6 +219,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
         l.prim = p;
         l.emission = mat.emission;
         l.two_sided = mat.two_sided_emission;
+        l.cosine = mat.desc.cosine_emission;
         if (p < ntri) {
             const TriangleVerts& t = s.tris_[p];
             l.kind = LightKind::Triangle;
@@ -259,7 +261,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 float RenderScene::intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const {
     const auto ntri = static_cast<uint32_t>(tris_.size());
     if (prim < ntri) {
-        if (prim == ray.skip_prim) return kInfinity;
+        if (prim == ray.skip_prim || prim == ray.skip_prim_end) return kInfinity;
         const TriangleVerts& t = tris_[prim];
         auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2, ray.skip_prim == kNoPrim);
         if (!h) return kInfinity;
@@ -281,7 +283,7 @@ struct UnitRay {
 UnitRay to_unit(const Ray& r) {
     float len = glm::length(r.d);
     if (!(len > 0.0f) || !std::isfinite(len)) return {r, 1.0f};
-    return {{r.o, r.d / len, r.skip_prim}, len};
+    return {{r.o, r.d / len, r.skip_prim, r.skip_prim_end}, len};
 }
 }  // namespace
 
@@ -432,6 +434,7 @@ MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
     p.base_color = glm::clamp(base, Vec3(0.0f), Vec3(1.0f));
     Vec4 mr = tex(d.metallic_roughness_texture, false);
     p.metallic = glm::clamp(d.metallic * mr.z, 0.0f, 1.0f);
+    p.edge_tint = d.edge_tint;
     p.roughness = glm::clamp(d.roughness * mr.y, 0.0f, 1.0f);
     p.ior = d.ior;
     p.specular = glm::clamp(d.specular * tex(d.specular_texture, false).w, 0.0f, 1.0f);

@@ -320,7 +320,7 @@ TEST_CASE("No NaN or Inf in hard cases", "[bsdf][robustness]") {
             for (float ct : cosines) {
                 Vec3 wo = wo_at(std::fabs(ct));
                 if (ct < 0) wo.z = -wo.z;
-                for (int i = 0; i < 2000; ++i) {
+                for (int i = 0; i < 7500; ++i) {  // 10^7 samples in all
                     s.start(n, static_cast<uint64_t>(i));
                     float uc = s.get1d();
                     auto bs = b.sample(wo, s.get2d(), uc);
@@ -336,7 +336,7 @@ TEST_CASE("No NaN or Inf in hard cases", "[bsdf][robustness]") {
         }
     }
     INFO(bad << " non-finite of " << n);
-    REQUIRE(n > 1000000);
+    REQUIRE(n >= 10000000);
     REQUIRE(bad == 0);
 }
 

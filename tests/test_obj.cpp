@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "engine/loaders/obj_loader.h"
 #include "engine/scene_loader.h"
@@ -302,16 +303,17 @@ TEST_CASE("obj: MTL values map to the material model", "[obj]") {
         "newmtl fade_tr\nTr 0.75\n"
         "newmtl bright\nKd 1.5 -1 0.5\n"
         "newmtl glass\nKd 0 0 0\nKs 1 1 1\nTf 0.9 1 0.9\nNi 1.5\nillum 7\nd 0.1\n"
-        "newmtl max_opaque\nKd 0.5 0.5 0.5\nTf 1 1 1\nNi 1.5\nillum 2\n";
+        "newmtl max_opaque\nKd 0.5 0.5 0.5\nTf 1 1 1\nNi 1.5\nillum 2\n"
+        "newmtl odd\nTr 1\nNi 0.001\n";
     std::string obj = "mtllib m.mtl\n" + kTri;
-    for (const char* name :
-         {"plain", "light", "shiny", "pbr", "fade", "fade_tr", "bright", "glass", "max_opaque"})
+    for (const char* name : {"plain", "light", "shiny", "pbr", "fade", "fade_tr", "bright", "glass",
+                             "max_opaque", "odd"})
         obj += std::string("usemtl ") + name + "\nf 1 2 3\n";
     LoadResult r = load_text(dir, obj, mtl);
     REQUIRE(r.scene);
     INFO(dump(r));
     const SceneDesc& s = *r.scene;
-    CHECK(s.objects.size() == 9);
+    CHECK(s.objects.size() == 10);
 
     const MaterialDesc& plain = material_named(s, "plain");
     CHECK(plain.base_color == Vec3(0.5f, 0.25f, 0.125f));
@@ -360,6 +362,13 @@ TEST_CASE("obj: MTL values map to the material model", "[obj]") {
 
     const MaterialDesc& opaque = material_named(s, "max_opaque");
     CHECK(opaque.transmission == 0.0f);  // Tf 1 1 1 + Ni is the 3ds Max default, not glass
+
+    const MaterialDesc& odd = material_named(s, "odd");
+    CHECK(odd.alpha == 1.0f);  // Tr 1 read as opacity, not as an invisible material
+    CHECK(odd.alpha_mode == AlphaMode::Opaque);
+    CHECK(odd.ior == 1.5f);
+    CHECK(find_diag(r, Severity::Warning, "'odd': Tr 1 would make the material invisible"));
+    CHECK(find_diag(r, Severity::Warning, "is not a usable index of refraction"));
 }
 
 TEST_CASE("obj: the Cornell box's Ke emitter and embree's Ka convention", "[obj]") {

@@ -2,10 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "engine/builtin_scenes.h"
 #include "engine/mesh_shapes.h"
+#include "renderer/image_io.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
 
@@ -269,4 +271,80 @@ TEST_CASE("Thin lens: rays through a pixel meet on the focal plane; pinhole rays
     CHECK(r.d.x < 0);
     Ray top = pin.generate_ray(32.0f, 0.0f, Vec2(0.0f));
     CHECK(std::atan2(top.d.y, -top.d.z) == Approx(25.0 * M_PI / 180).epsilon(1e-5));
+}
+
+TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform and cosine emitters", "[render]") {
+    // The same emitter once as a sampled light, once hidden from light sampling (an emissive
+    // texture of constant 1 makes the renderer find it by BSDF sampling only).
+    for (int cfg = 0; cfg < 3; ++cfg) {
+        const bool cosine = cfg == 2, specular_floor = cfg >= 1;
+        auto make = [&](bool hide) {
+            SceneDesc s;
+            MaterialDesc floor = diffuse_material("floor", Vec3(0.7f));
+            floor.metallic = 0.0f;
+            floor.specular = specular_floor ? 1.0f : 0.0f;
+            floor.roughness = 0.4f;
+            MaterialId fm = s.add_material(floor);
+            MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(4.0f, 3.0f, 2.0f));
+            lamp.cosine_emission = cosine;
+            if (hide) {
+                TextureDesc one;
+                one.kind = TextureDesc::Kind::Checker;
+                one.checker_a = one.checker_b = Vec3(1.0f);
+                lamp.emissive_texture.texture = s.add_texture(one);
+            }
+            MaterialId lm = s.add_material(lamp);
+            ObjectDesc f;
+            f.shape = ShapeKind::Quad;
+            f.material = fm;
+            f.transform = scale_matrix({3, 1, 3});
+            s.add_object(f);
+            ObjectDesc l;
+            l.shape = ShapeKind::Quad;
+            l.material = lm;
+            // Large and close, so that BSDF sampling alone finds it often enough for its error
+            // to be near-Gaussian at this sample count.
+            l.transform = compose_trs({0.3, 1.2, 0}, {180, 0, 20}, {1.8, 1, 1.8});  // faces down
+            s.add_object(l);
+            CameraDesc cam;
+            cam.position = {0, 2.5, 3.5};
+            cam.target = {0, 0, 0};
+            cam.vfov_deg = 50;
+            s.add_camera(cam);
+            return s;
+        };
+        const char* mode = std::getenv("PTCR_DBG_MODE");
+        int m = mode ? std::atoi(mode) : 0;
+        FilmSnapshot a = render(make(m == 2), 24, 24, m == 2 ? 1024 : 256, 0, {}, 1);
+        FilmSnapshot b = render(make(m != 1), 24, 24, m == 1 ? 256 : 1024, 0, {}, 2);
+        // Compare 2x2-pixel blocks: sums of independent pixels are closer to Gaussian.
+        double z2 = 0;
+        int n = 0;
+        for (int by = 0; by < 24; by += 2)
+            for (int bx = 0; bx < 24; bx += 2) {
+                double la = 0, lb = 0, v = 0;
+                for (int y = by; y < by + 2; ++y)
+                    for (int x = bx; x < bx + 2; ++x) {
+                        size_t i = static_cast<size_t>(y) * 24 + x;
+                        la += 0.2126 * double(a.rgb[3 * i]) + 0.7152 * double(a.rgb[3 * i + 1]) + 0.0722 * double(a.rgb[3 * i + 2]);
+                        lb += 0.2126 * double(b.rgb[3 * i]) + 0.7152 * double(b.rgb[3 * i + 1]) + 0.0722 * double(b.rgb[3 * i + 2]);
+                        v += double(a.variance[i]) + double(b.variance[i]);
+                    }
+                if (v <= 0) continue;
+                z2 += (la - lb) * (la - lb) / v;
+                ++n;
+            }
+        if (std::getenv("PTCR_DBG_MODE")) {
+            ImageRgbF va{a.width, a.height, a.rgb}, vb{b.width, b.height, b.rgb};
+            for (size_t i = 0; i < a.variance.size(); ++i) { va.rgb[3 * i + 2] = a.variance[i]; vb.rgb[3 * i + 2] = b.variance[i]; }
+            write_image("/tmp/r/mis_a" + std::to_string(cfg) + ".pfm", va);
+            write_image("/tmp/r/mis_b" + std::to_string(cfg) + ".pfm", vb);
+        }
+        double ma = 0, mb = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i) { ma += double(a.rgb[i]); mb += double(b.rgb[i]); }
+        INFO("config " << cfg << (cosine ? " cosine" : " uniform") << " emitter: mean z^2 " << z2 / n << " over " << n << "; means " << ma << " vs " << mb);
+        REQUIRE(n > 50);
+        CHECK(z2 / n < 1.5);
+        CHECK(z2 / n > 0.6);
+    }
 }
