@@ -2,6 +2,11 @@
 add_library(ptcr_warnings INTERFACE)
 target_compile_options(ptcr_warnings INTERFACE
   -Wall -Wextra -Wshadow -Wdouble-promotion -Wnon-virtual-dtor)
+# GCC 12's -Wrestrict reports false positives inside libstdc++'s std::string operator+
+# (GCC bug 105329) once inlined at -O2/-O3; it finds nothing in our own code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  target_compile_options(ptcr_warnings INTERFACE -Wno-restrict)
+endif()
 if(PTCR_WERROR)
   target_compile_options(ptcr_warnings INTERFACE -Werror)
 endif()
