@@ -12,6 +12,8 @@ add_library(ptcr_engine STATIC
   loaders/gltf_mesh.cpp
   loaders/gltf_scene.cpp
   loaders/obj_loader.cpp
+  loaders/native_scene.cpp
+  loaders/scn_loader.cpp
 )
 target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options

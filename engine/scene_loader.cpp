@@ -8,7 +8,9 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/loaders/gltf_loader.h"
+#include "engine/loaders/native_scene.h"
 #include "engine/loaders/obj_loader.h"
+#include "engine/loaders/scn_loader.h"
 
 namespace ptcr {
 
@@ -62,8 +64,16 @@ LoadResult load_scene(const std::string& spec) {
         if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
         return r;
     }
-    r.diagnostics.error({spec, 0}, "unsupported scene format '" + ext +
-                                       "' (supported: .gltf, .glb, .obj, builtin:NAME)");
+    if (ext == ".scn") {  // PTCR 2.0 scenes
+        r = load_scn(spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        return r;
+    }
+    // The native format stores its own background: no default lighting is added.
+    if (ext == ".json") return load_native_scene(spec);
+    r.diagnostics.error({spec, 0},
+                        "unsupported scene format '" + ext +
+                            "' (supported: .json (PTCR scene), .gltf, .glb, .obj, .scn (PTCR 2.0), builtin:NAME)");
     return r;
 }
 

@@ -17,7 +17,7 @@ target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig:
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
 
 # Module suites kept in their own executables so each builds and runs on its own.
-foreach(suite texture gltf obj)
+foreach(suite texture gltf obj scn native)
   add_executable(ptcr_${suite}_tests main.cpp test_${suite}.cpp)
   target_link_libraries(ptcr_${suite}_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
   target_compile_definitions(ptcr_${suite}_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
