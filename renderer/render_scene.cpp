@@ -288,7 +288,9 @@ UnitRay to_unit(const Ray& r) {
 }  // namespace
 
 std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, float t_max) const {
-    const auto [ray, scale] = to_unit(caller_ray);
+    const UnitRay unit = to_unit(caller_ray);
+    const Ray& ray = unit.ray;
+    const float scale = unit.scale;
     t_max *= scale;
     PrimHit best{kInfinity, 0, 0, 0, Vec3d(0.0)};
     bool found = false;
@@ -313,7 +315,9 @@ std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, 
 }
 
 bool RenderScene::occluded(const Ray& caller_ray, float t_max) const {
-    const auto [ray, scale] = to_unit(caller_ray);
+    const UnitRay unit = to_unit(caller_ray);
+    const Ray& ray = unit.ray;
+    const float scale = unit.scale;
     t_max *= scale;
     auto test = [&](uint32_t prim, float tm) { return intersect_prim(prim, ray, tm, nullptr) < tm; };
     if (use_bvh_) return bvh_.traverse_any(ray, t_max, test);
