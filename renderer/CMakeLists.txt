@@ -7,6 +7,7 @@ add_library(ptcr_renderer STATIC
   integrator.cpp
   lights.cpp
   lobes.cpp
+  material_eval.cpp
   pbr_bsdf.cpp
   render_scene.cpp
   render_session.cpp

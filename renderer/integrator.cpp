@@ -84,10 +84,8 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         // Emission found by BSDF sampling, weighted against light sampling when the emitter
         // is a sampled light.
         if (mat.is_emissive()) {
-            float cos_e = glm::dot(si->sp.ng, wo);
-            bool front = mat.two_sided_emission || cos_e > 0;
-            Vec3 le = front ? mp.emission : Vec3(0.0f);
-            if (mat.desc.cosine_emission) le *= std::fabs(cos_e);
+            Vec3 le = emission_toward(mp.emission, mat.two_sided_emission, mat.desc.cosine_emission,
+                                      si->sp.ng, wo);
             if (si->info->light < 0 || depth == 0 || specular_bounce) {
                 L += beta * le;
             } else if (le != Vec3(0.0f)) {

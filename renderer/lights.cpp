@@ -20,10 +20,14 @@ void LightSampler::build(const std::vector<Light>& lights) {
     dist_ = Distribution1D(w);
 }
 
-Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
+Vec3 emission_toward(const Vec3& le, bool two_sided, bool cosine, const Vec3& ng, const Vec3& w) {
     float c = glm::dot(ng, w) / std::max(glm::length(w), 1e-30f);
-    if (!light.two_sided && c <= 0.0f) return Vec3(0.0f);
-    return light.cosine ? light.emission * std::fabs(c) : light.emission;
+    if (!two_sided && c <= 0.0f) return Vec3(0.0f);
+    return cosine ? le * std::fabs(c) : le;
+}
+
+Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
+    return emission_toward(light.emission, light.two_sided, light.cosine, ng, w);
 }
 
 namespace {

@@ -45,6 +45,10 @@ private:
     Distribution1D dist_;
 };
 
+/// Radiance `le` of an emitter leaving a surface with geometric normal `ng` towards `w` (any
+/// length): zero behind one-sided emitters, scaled by |cos| for cosine emitters.
+Vec3 emission_toward(const Vec3& le, bool two_sided, bool cosine, const Vec3& ng, const Vec3& w);
+
 /// Emitted radiance leaving the light's surface point with geometric normal `ng` towards `w`.
 Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w);
 

@@ -45,22 +45,14 @@ struct GgxReflectionLobe {
     Vec3 f0, f90;
 
     Vec3 eval(const Vec3& wo, const Vec3& wi) const {
-        if (dist.effectively_smooth() || wo.z * wi.z <= 0) return Vec3(0.0f);
-        Vec3 wm = wo + wi;
-        if (glm::dot(wm, wm) == 0.0f) return Vec3(0.0f);
-        wm = glm::normalize(wm);
-        if (wm.z < 0) wm = -wm;
-        Vec3 w_o = wo.z < 0 ? -wo : wo, w_i = wo.z < 0 ? -wi : wi;
+        Vec3 w_o, w_i, wm;
+        if (!upper_half_vector(wo, wi, &w_o, &w_i, &wm)) return Vec3(0.0f);
         Vec3 F = fresnel_schlick(f0, f90, glm::dot(w_o, wm));
         return dist.d(wm) * dist.g(w_o, w_i) * F / (4.0f * w_o.z * w_i.z);
     }
     float pdf(const Vec3& wo, const Vec3& wi) const {
-        if (dist.effectively_smooth() || wo.z * wi.z <= 0) return 0.0f;
-        Vec3 wm = wo + wi;
-        if (glm::dot(wm, wm) == 0.0f) return 0.0f;
-        wm = glm::normalize(wm);
-        if (wm.z < 0) wm = -wm;
-        Vec3 w_o = wo.z < 0 ? -wo : wo;
+        Vec3 w_o, w_i, wm;
+        if (!upper_half_vector(wo, wi, &w_o, &w_i, &wm)) return 0.0f;
         return dist.d_visible(w_o, wm) / (4.0f * std::fabs(glm::dot(w_o, wm)));
     }
     std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u) const {
@@ -79,6 +71,20 @@ struct GgxReflectionLobe {
         Vec3 F = fresnel_schlick(f0, f90, glm::dot(w_o, wm));
         Vec3 f = dist.d(wm) * dist.g(w_o, wi) * F / (4.0f * w_o.z * wi.z);
         return BsdfSample{s * wi, f, p, false, false, 1.0f};
+    }
+
+private:
+    // Reflection on wo's side, mirrored to the upper hemisphere: the directions and their
+    // half vector. False for smooth lobes, opposite sides or a degenerate half vector.
+    bool upper_half_vector(const Vec3& wo, const Vec3& wi, Vec3* w_o, Vec3* w_i, Vec3* wm) const {
+        if (dist.effectively_smooth() || wo.z * wi.z <= 0) return false;
+        Vec3 h = wo + wi;
+        if (glm::dot(h, h) == 0.0f) return false;
+        const float s = wo.z < 0 ? -1.0f : 1.0f;
+        *w_o = s * wo;
+        *w_i = s * wi;
+        *wm = s * glm::normalize(h);
+        return true;
     }
 };
 

@@ -4,7 +4,9 @@
 #include <optional>
 #include <variant>
 
+#include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
+#include "renderer/effects.h"
 #include "renderer/lobes.h"
 #include "renderer/pbr_bsdf.h"
 #include "renderer/sampling.h"
@@ -23,6 +25,15 @@ struct Material {
     /// Thick (volumetric) transmission: light refracts into a medium and is absorbed over distance.
     bool is_volumetric() const { return desc.transmission > 0.0f && desc.thickness > 0.0f; }
 };
+
+/// Each channel clamped to [0, hi]; non-finite channels become 0.
+Vec3 sanitize_color(const Vec3& c, float hi);
+/// v clamped to [lo, hi]; `fallback` when v is not finite.
+float sanitize(float v, float lo, float hi, float fallback);
+/// Bakes a material description: clamps every parameter into its valid range (one warning per
+/// material), drops texture references beyond `n_textures`, records the effects it calls for.
+Material bake_material(const MaterialDesc& in, size_t n_textures, const FileLoc& loc,
+                       Diagnostics& diag, EffectSet& effects);
 
 /// Lambertian reflection with albedo in [0,1], in the local frame.
 struct DiffuseBsdf {
