@@ -49,4 +49,11 @@ double effective_aperture_radius(const CameraDesc& c) {
     return c.aperture_radius > 0.0 ? c.aperture_radius : 0.0;
 }
 
+Vec3 sun_direction(const SunDesc& sun) {
+    const double el = glm::radians(static_cast<double>(sun.elevation_deg));
+    const double az = glm::radians(static_cast<double>(sun.azimuth_deg));
+    return Vec3(static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)),
+                static_cast<float>(std::cos(el) * std::cos(az)));
+}
+
 }  // namespace ptcr

@@ -103,6 +103,11 @@ struct MaterialDesc {
     TextureSlot thickness_texture;     ///< G channel
     float attenuation_distance = kInfinity;
     Vec3 attenuation_color{1.0f};
+    /// Interior scattering (PTCR extension, e.g. murky water): sigma_s per unit length and a
+    /// Henyey-Greenstein g. Absorption comes from attenuation_distance/attenuation_color.
+    /// Only closed, volumetric (thickness > 0) objects have an interior.
+    Vec3 interior_scattering{0.0f};
+    float interior_g = 0.0f;
 
     float clearcoat = 0.0f;  ///< KHR_materials_clearcoat
     TextureSlot clearcoat_texture;            ///< R
@@ -116,8 +121,8 @@ struct MaterialDesc {
     TextureSlot sheen_roughness_texture;  ///< A
 };
 
-/// Punctual lights (KHR_lights_punctual) and the sun. Rendered from the lights issue on;
-/// until then the renderer reports them as not yet supported.
+/// Punctual lights (KHR_lights_punctual). Directional lights are deltas; SceneDesc::sun is the
+/// sun with an angular size.
 struct LightDesc {
     enum class Kind { Point, Spot, Directional };
     std::string name;
@@ -163,14 +168,58 @@ struct CameraDesc {
     double focus_distance = 0.0;  ///< 0 = distance from position to target
 };
 
-/// Radiance seen where rays escape the scene. Constant for now; maps and skies come later.
+/// Radiance seen where rays escape the scene.
 struct BackgroundDesc {
-    Vec3 color{0.0f};
+    enum class Kind {
+        Constant,  ///< `color` in every direction
+        Map,       ///< an equirectangular HDR image (`image`), scaled by `intensity`
+        Sky,       ///< an analytic daylight sky lit by the sun direction (SceneDesc::sun)
+    };
+    Kind kind = Kind::Constant;
+    Vec3 color{0.0f};          ///< Constant: radiance. Map and Sky: a tint multiplying them.
+    ImageId image = -1;        ///< Map: linear RGB, equirectangular lat-long, +Y up (docs/lights.md)
+    std::string path;          ///< Map: the file it came from (saved relative to the scene file)
+    float intensity = 1.0f;    ///< Map and Sky: radiance scale
+    float rotation_deg = 0.0f; ///< Map and Sky: rotation about +Y
+    float turbidity = 3.0f;    ///< Sky: atmospheric turbidity (1 clear ... 10 hazy)
+    Vec3 ground_albedo{0.3f};  ///< Sky: ground reflectance below the horizon
 };
+
+/// The sun: a distant disk of finite angular size (soft, correct penumbrae), sampled as a cone.
+/// Direction convention: elevation above the XZ plane; azimuth measured from +Z towards +X.
+struct SunDesc {
+    bool enabled = false;
+    float elevation_deg = 45.0f;
+    float azimuth_deg = 0.0f;
+    float angular_diameter_deg = 0.53f;  ///< 0 = a delta (hard-shadow) directional light
+    Vec3 color{1.0f};                    ///< linear RGB tint
+    /// Irradiance on a surface facing the sun, W/m^2 per RGB channel unit of `color`.
+    float irradiance = 3.0f;
+    /// With a Sky background: colour and irradiance follow the sky model's sun (turbidity and
+    /// elevation), and `color`/`irradiance` become a tint and a scale.
+    bool from_sky = true;
+};
+
+/// A homogeneous participating medium. Coefficients are per scene unit of length.
+struct MediumDesc {
+    Vec3 sigma_a{0.0f};  ///< absorption
+    Vec3 sigma_s{0.0f};  ///< scattering
+    float g = 0.0f;      ///< Henyey-Greenstein asymmetry in (-1, 1)
+    bool active() const { return max_component(sigma_a + sigma_s) > 0.0f; }
+};
+
+/// Global fog: the medium filling all space outside closed objects with their own interior.
+struct FogDesc {
+    bool enabled = false;
+    MediumDesc medium;
+};
+
+enum class SamplerKind { Independent, Sobol };
 
 struct RenderSettingsDesc {
     int spp = 64;
     int max_bounces = 16;
+    SamplerKind sampler = SamplerKind::Independent;
     int width = 0;   ///< 0 = decided by the CLI defaults and the camera aspect
     int height = 0;
 };
@@ -185,6 +234,8 @@ struct SceneDesc {
     std::vector<TextureDesc> textures;
     std::vector<LightDesc> lights;
     BackgroundDesc background;
+    SunDesc sun;
+    FogDesc fog;
     RenderSettingsDesc settings;
 
     MeshId add_mesh(MeshDesc m);
@@ -203,5 +254,7 @@ MaterialDesc diffuse_material(std::string name, Vec3 base_color, Vec3 emission =
 double focal_length_for_vfov(double vfov_deg);
 /// The thin-lens radius the camera asks for (0 = pinhole).
 double effective_aperture_radius(const CameraDesc& c);
+/// Unit world direction towards the sun (elevation above XZ, azimuth from +Z towards +X).
+Vec3 sun_direction(const SunDesc& sun);
 
 }  // namespace ptcr

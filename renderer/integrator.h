@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "engine/math.h"
+#include "engine/scene_desc.h"
 #include "renderer/ray.h"
 #include "renderer/sampler.h"
 
@@ -11,10 +12,26 @@ namespace ptcr {
 
 class RenderScene;
 
+/// What a pixel shows. Beauty is the path-traced image; the others are debug views.
+enum class DebugView {
+    Beauty,
+    ShadingNormal,  ///< shading normal (after normal mapping) as 0.5 + 0.5 n
+    Uv,             ///< TEXCOORD_0 as (fract u, fract v, 0)
+    FrontBack,      ///< green where the camera sees the front face, red for the back
+    Depth,          ///< distance along the camera ray, shaded 1 / (1 + t / scene radius)
+    BvhCost,        ///< nodes + primitives visited by the camera ray, as a heat map
+    Wireframe,      ///< triangle edges over the albedo
+    Albedo,         ///< base colour at the first hit
+    Bounce,         ///< only the light that arrives after exactly `debug_bounce` bounces
+};
+
 struct IntegratorSettings {
     /// Light that reached the camera after at most this many scattering events is counted
     /// (0: emitters seen directly; 1: direct lighting; ...).
     int max_bounces = 16;
+    SamplerKind sampler = SamplerKind::Independent;
+    DebugView debug_view = DebugView::Beauty;
+    int debug_bounce = 1;
 };
 
 /// Per-thread counters, summed after a pass.
