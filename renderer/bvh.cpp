@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace ptcr {
 
@@ -13,11 +14,27 @@ struct BuildPrim {
     uint32_t index;
 };
 
+// Subtrees at least this large are built on their own thread while the parent's other child
+// is built on the current one (two levels of this use both cores of a small machine; more
+// levels keep larger machines busy). Every subtree writes its nodes into its own vector, and the
+// parent splices them in depth-first order, so the tree is identical for any thread count.
+constexpr uint32_t kParallelMinPrims = 16384;
+
 struct Builder {
     const BvhBuildOptions& opt;
     std::vector<BuildPrim>& prims;
     std::vector<BvhNode>& nodes;
+    int parallel_depth = 0;  // levels of the recursion that may still fork a thread
     int max_depth = 0;
+
+    // Appends `sub` (a subtree whose interior links are relative to its own start) to `nodes`.
+    static void splice(std::vector<BvhNode>& dst, const std::vector<BvhNode>& sub) {
+        auto base = static_cast<uint32_t>(dst.size());
+        for (BvhNode n : sub) {
+            if (n.count == 0) n.offset += base;
+            dst.push_back(n);
+        }
+    }
 
     // Builds the subtree over prims[begin, end) and returns its node index.
     uint32_t build(uint32_t begin, uint32_t end, int depth) {
@@ -103,8 +120,25 @@ struct Builder {
             mid = begin + count / 2;
         }
         if (mid == begin || mid == end) mid = begin + count / 2;
-        build(begin, mid, depth + 1);
-        uint32_t second = build(mid, end, depth + 1);
+        uint32_t second;
+        if (parallel_depth > 0 && mid - begin >= kParallelMinPrims && end - mid >= kParallelMinPrims) {
+            // The two halves touch disjoint ranges of `prims`; each builds into its own nodes.
+            std::vector<BvhNode> left_nodes, right_nodes;
+            left_nodes.reserve(2 * (mid - begin));
+            right_nodes.reserve(2 * (end - mid));
+            Builder left{opt, prims, left_nodes, parallel_depth - 1, 0};
+            Builder right{opt, prims, right_nodes, parallel_depth - 1, 0};
+            std::thread worker([&] { right.build(mid, end, depth + 1); });
+            left.build(begin, mid, depth + 1);
+            worker.join();
+            splice(nodes, left_nodes);
+            second = static_cast<uint32_t>(nodes.size());
+            splice(nodes, right_nodes);
+            max_depth = std::max({max_depth, left.max_depth, right.max_depth});
+        } else {
+            build(begin, mid, depth + 1);
+            second = build(mid, end, depth + 1);
+        }
         BvhNode& n = nodes[node_index];
         n.lo = box.lo; n.hi = box.hi;
         n.offset = second;
@@ -129,7 +163,12 @@ void Bvh::build(const std::vector<Aabb>& bounds, const BvhBuildOptions& options)
     }
     if (prims.empty()) return;
     nodes_.reserve(2 * prims.size());
-    Builder builder{options, prims, nodes_};
+    // Fork while there are idle hardware threads: depth d keeps up to 2^d builders busy.
+    int parallel_depth = 0;
+    unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads)
+                                           : std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned t = threads; t > 1; t = (t + 1) / 2) ++parallel_depth;
+    Builder builder{options, prims, nodes_, parallel_depth, 0};
     builder.build(0, static_cast<uint32_t>(prims.size()), 0);
     depth_ = builder.max_depth;
     prim_order_.resize(prims.size());

@@ -23,6 +23,7 @@ struct BvhBuildOptions {
     int max_leaf_size = 8;
     int bins = 16;
     float traversal_cost = 1.0f;  ///< relative to one primitive test
+    int threads = 0;  ///< builder threads; 0 = the hardware threads. The tree does not depend on it.
 };
 
 class Bvh {

@@ -149,3 +149,47 @@ TEST_CASE("Render scene: BVH and brute force agree with triangles and spheres", 
         }
     }
 }
+
+TEST_CASE("BVH built on several threads is identical to the single-threaded build", "[bvh][property]") {
+    test::Rng rng(7);
+    Soup s = random_soup(rng, 120000, 0.05f);
+    std::vector<Aabb> bounds;
+    for (const auto& t : s.tris) {
+        Aabb b;
+        b.grow(t.p0); b.grow(t.p1); b.grow(t.p2);
+        bounds.push_back(b);
+    }
+    BvhBuildOptions serial, parallel;
+    serial.threads = 1;
+    parallel.threads = 4;  // forks two levels, whatever this machine has
+    Bvh a, b;
+    a.build(bounds, serial);
+    b.build(bounds, parallel);
+    REQUIRE(a.nodes().size() == b.nodes().size());
+    REQUIRE(a.prim_order() == b.prim_order());
+    REQUIRE(a.depth() == b.depth());
+    for (size_t i = 0; i < a.nodes().size(); ++i) {
+        const BvhNode &x = a.nodes()[i], &y = b.nodes()[i];
+        INFO("node " << i);
+        REQUIRE(x.lo == y.lo);
+        REQUIRE(x.hi == y.hi);
+        REQUIRE(x.offset == y.offset);
+        REQUIRE(x.count == y.count);
+        REQUIRE(x.axis == y.axis);
+    }
+    // And the parallel tree finds the brute-force closest hits.
+    for (int i = 0; i < 200; ++i) {
+        Ray r{rng.in_box(-12, 12), glm::normalize(rng.in_box(-1, 1))};
+        uint32_t want = ~0u;
+        float t_want = brute_force(s, r, &want);
+        float best = kInfinity;
+        uint32_t got = ~0u;
+        b.traverse(r, kInfinity, [&](uint32_t prim, float t_max) {
+            auto h = intersect_triangle(r, t_max, s.tris[prim].p0, s.tris[prim].p1, s.tris[prim].p2);
+            if (h && h->t < best) { best = h->t; got = prim; }
+            return best;
+        });
+        REQUIRE(best == t_want);
+        if (t_want < kInfinity) REQUIRE(got == want);
+    }
+}

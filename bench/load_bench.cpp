@@ -1,0 +1,60 @@
+// Load benchmark: for each scene given on the command line, the time to parse the file, to bake
+// the render scene (BVH build shown separately) and the process's peak resident memory.
+//   ptcr_load_bench [--repeat N] SCENE...
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/scene_loader.h"
+#include "renderer/render_scene.h"
+
+namespace {
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double peak_rss_mib() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    int repeat = 1;
+    std::vector<std::string> scenes;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else scenes.emplace_back(argv[i]);
+    }
+    if (scenes.empty()) {
+        std::fprintf(stderr, "usage: ptcr_load_bench [--repeat N] SCENE...\n");
+        return 2;
+    }
+    std::printf("%-40s %10s %8s %8s %8s %8s %9s\n", "scene", "triangles", "load s", "bake s",
+                "bvh s", "ready s", "peak MiB");
+    for (const std::string& spec : scenes) {
+        for (int r = 0; r < repeat; ++r) {
+            double t0 = now();
+            ptcr::LoadResult lr = ptcr::load_scene(spec);
+            double t1 = now();
+            if (!lr.scene) {
+                for (const auto& d : lr.diagnostics.all())
+                    std::fprintf(stderr, "%s\n", ptcr::format_diagnostic(d).c_str());
+                return 1;
+            }
+            ptcr::Diagnostics diag;
+            auto scene = ptcr::RenderScene::bake(*lr.scene, {}, diag);
+            double t2 = now();
+            std::string name = spec.size() > 40 ? "..." + spec.substr(spec.size() - 37) : spec;
+            std::printf("%-40s %10zu %8.3f %8.3f %8.3f %8.3f %9.1f\n", name.c_str(),
+                        scene->triangle_count(), t1 - t0, t2 - t1, scene->bvh_build_seconds(), t2 - t0,
+                        peak_rss_mib());
+        }
+    }
+    return 0;
+}
