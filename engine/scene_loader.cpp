@@ -36,7 +36,7 @@ std::string known_builtins() {
 }
 }  // namespace
 
-LoadResult load_scene(const std::string& spec) {
+LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
     LoadResult r;
     if (spec.rfind(kBuiltinPrefix, 0) == 0) {
         std::string name = spec.substr(kBuiltinPrefix.size());
@@ -60,7 +60,9 @@ LoadResult load_scene(const std::string& spec) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
     if (ext == ".gltf" || ext == ".glb" || ext == ".obj") {
-        r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec);
+        GltfOptions gopt;
+        gopt.scene = options.gltf_scene;
+        r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec, gopt);
         if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
         return r;
     }

@@ -13,7 +13,11 @@ struct LoadResult {
     Diagnostics diagnostics;         ///< errors (when failed), warnings and notes
 };
 
+struct LoadOptions {
+    int gltf_scene = -1;  ///< glTF: which of the file's scenes; -1 = its default scene
+};
+
 /// Loads `spec`: "builtin:NAME" or a path to a scene file. Never throws, never exits.
-LoadResult load_scene(const std::string& spec);
+LoadResult load_scene(const std::string& spec, const LoadOptions& options = {});
 
 }  // namespace ptcr

@@ -52,6 +52,9 @@ ptcr_cli_test(bad_camera 2 "no camera 'nope'" render builtin:cornell --camera no
 ptcr_cli_test(bad_output_ext 2 "unknown output format" render builtin:cornell -o out.bmp)
 ptcr_cli_test(unknown_option 2 "--frobnicate" render builtin:cornell --frobnicate)
 ptcr_cli_test(unknown_command 2 "frobnicate" frobnicate)
+ptcr_cli_test(gltf_scene_index 0 "objects" info --scene 0 ${CMAKE_CURRENT_SOURCE_DIR}/data/gltf/quad_camera_light.gltf)
+ptcr_cli_test(gltf_scene_missing 1 "scene 7 does not exist" info --scene 7 ${CMAKE_CURRENT_SOURCE_DIR}/data/gltf/quad_camera_light.gltf)
+ptcr_cli_test(gltf_scene_negative 2 "--scene" render --scene -1 builtin:cornell)
 ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin:cornell --spp 1 --width 8 -q -o /nonexistent-dir/x.png)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})

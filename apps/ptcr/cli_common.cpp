@@ -15,8 +15,8 @@ bool report(const Diagnostics& d, bool quiet) {
     return d.has_errors();
 }
 
-std::optional<SceneDesc> load_or_report(const std::string& spec, bool quiet) {
-    LoadResult r = load_scene(spec);
+std::optional<SceneDesc> load_or_report(const std::string& spec, bool quiet, const LoadOptions& options) {
+    LoadResult r = load_scene(spec, options);
     bool failed = report(r.diagnostics, quiet);
     if (failed || !r.scene) {
         if (!failed) std::fprintf(stderr, "error: %s: cannot load scene\n", spec.c_str());

@@ -17,7 +17,8 @@ inline constexpr int kExitUsage = 2;    ///< bad command line
 bool report(const Diagnostics& d, bool quiet);
 
 /// Loads the scene spec; on failure prints "error: FILE[:LINE]: message" and returns nothing.
-std::optional<SceneDesc> load_or_report(const std::string& spec, bool quiet);
+std::optional<SceneDesc> load_or_report(const std::string& spec, bool quiet,
+                                        const LoadOptions& options = {});
 
 /// The camera `which` names (a name, or an index), the first camera when `which` is empty, or
 /// a camera framing the scene bounds when the scene has none. Empty on an unknown camera, with

@@ -14,6 +14,8 @@ void add_info_command(CLI::App& app, InfoOptions& opt) {
         "info", "Print counts, bounds, cameras, lights, materials and the effects a scene calls for");
     cmd->add_option("scene", opt.scene, "Scene file or builtin:NAME")->required();
     cmd->add_flag("--json", opt.json, "Print JSON instead of text");
+    cmd->add_option("--scene", opt.gltf_scene, "glTF: index of the scene to load (default: the file's default)")
+        ->check(CLI::NonNegativeNumber);
 }
 
 int run_scenes() {
@@ -22,7 +24,7 @@ int run_scenes() {
 }
 
 int run_info(const InfoOptions& opt) {
-    auto desc = load_or_report(opt.scene, opt.json);
+    auto desc = load_or_report(opt.scene, opt.json, LoadOptions{opt.gltf_scene});
     if (!desc) return kExitFailure;
     Diagnostics diag;
     auto scene = RenderScene::bake(*desc, {}, diag);

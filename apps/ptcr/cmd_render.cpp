@@ -35,6 +35,8 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)");
     cmd->add_option("--max-bounces", o.max_bounces,
                     "Maximum scattering events per path (0: emitters only, 1: direct light)");
+    cmd->add_option("--scene", o.gltf_scene, "glTF: index of the scene to load (default: the file's default)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--camera", o.camera, "Camera by name or index (default: the scene's first)");
     cmd->add_option("--background", o.background,
                     "R,G,B: replace the background with a constant environment of this radiance");
@@ -69,7 +71,7 @@ int run_render(const RenderOptions& o) {
     if (!output.empty() && !image_format_for(output))
         return usage("unknown output format '" + output + "' (use .png, .exr or .pfm)");
 
-    auto desc = load_or_report(o.scene, o.quiet);
+    auto desc = load_or_report(o.scene, o.quiet, LoadOptions{o.gltf_scene});
     if (!desc) return kExitFailure;
     if (output.empty()) output = (desc->name.empty() ? std::string("render") : desc->name) + ".png";
 

@@ -8,6 +8,7 @@ namespace ptcr::cli {
 
 struct RenderOptions {
     std::string scene;
+    int gltf_scene = -1;  ///< --scene N
     std::string output;
     long long spp = -1;  ///< -1 = not given
     double time = 0.0;
@@ -29,6 +30,7 @@ int run_render(const RenderOptions& opt);
 
 struct InfoOptions {
     std::string scene;
+    int gltf_scene = -1;  ///< --scene N
     bool json = false;
 };
 void add_info_command(CLI::App& app, InfoOptions& opt);
