@@ -17,6 +17,14 @@ using CameraId = int32_t;
 using ImageId = int32_t;
 using TextureId = int32_t;
 
+/// Where an imported mesh came from, so that a saved scene can refer to the model file instead
+/// of storing the mesh inline. An empty `file` means the mesh was authored in the scene.
+struct MeshSource {
+    std::string file;  ///< absolute, normalized path of the .gltf/.glb/.obj file
+    int scene = -1;    ///< the glTF scene option it was loaded with (-1 = the file's default)
+    int index = -1;    ///< position among the meshes that loading the file produces
+};
+
 /// An indexed triangle mesh in object space. Every attribute array is empty or has one entry
 /// per vertex. UV origin is the top-left of the image (glTF convention: v grows downwards).
 struct MeshDesc {
@@ -28,6 +36,7 @@ struct MeshDesc {
     std::vector<Vec2> uvs1;      ///< TEXCOORD_1
     std::vector<Vec4> colors;    ///< COLOR_0, linear RGBA
     std::vector<uint32_t> indices;  ///< three per triangle
+    MeshSource source;
 };
 
 enum class WrapMode { Repeat, ClampToEdge, MirroredRepeat };

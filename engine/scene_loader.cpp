@@ -36,6 +36,14 @@ std::string known_builtins() {
 }
 }  // namespace
 
+void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene) {
+    std::error_code ec;
+    std::string abs = std::filesystem::absolute(std::filesystem::path(file), ec).lexically_normal().string();
+    if (ec) abs = file;
+    for (size_t i = 0; i < scene.meshes.size(); ++i)
+        scene.meshes[i].source = {abs, gltf_scene, static_cast<int>(i)};
+}
+
 LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
     LoadResult r;
     if (spec.rfind(kBuiltinPrefix, 0) == 0) {
@@ -63,6 +71,7 @@ LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
         GltfOptions gopt;
         gopt.scene = options.gltf_scene;
         r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec, gopt);
+        if (r.scene) tag_mesh_sources(*r.scene, spec, ext == ".obj" ? -1 : options.gltf_scene);
         if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
         return r;
     }

@@ -17,6 +17,9 @@ struct LoadOptions {
     int gltf_scene = -1;  ///< glTF: which of the file's scenes; -1 = its default scene
 };
 
+/// Records in every mesh of `scene` (just loaded from the model `file`) where it came from.
+void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene);
+
 /// Loads `spec`: "builtin:NAME" or a path to a scene file. Never throws, never exits.
 LoadResult load_scene(const std::string& spec, const LoadOptions& options = {});
 

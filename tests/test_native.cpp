@@ -137,6 +137,9 @@ void check_scene(const SceneDesc& a, const SceneDesc& b, bool compare_image_name
         CHECK(x.uvs1 == y.uvs1);
         CHECK(x.colors == y.colors);
         CHECK(x.indices == y.indices);
+        CHECK(x.source.file == y.source.file);
+        CHECK(x.source.scene == y.source.scene);
+        CHECK(x.source.index == y.source.index);
     }
     REQUIRE(a.materials.size() == b.materials.size());
     for (size_t i = 0; i < a.materials.size(); ++i) check_material(a.materials[i], b.materials[i]);
@@ -630,7 +633,7 @@ TEST_CASE("native: model files are imported and merged", "[native]") {
     CHECK(find_diag(r, Severity::Error, "is not .gltf, .glb or .obj"));
 }
 
-TEST_CASE("native: an imported glTF saves inline and round-trips", "[native]") {
+TEST_CASE("native: an imported glTF saves as mesh references and round-trips", "[native]") {
     TempDir dir;
     std::string model = std::string(PTCR_TEST_DATA) + "/gltf/quad_camera_light.gltf";
     LoadResult r = load_text(dir, "{\"ptcr\": 1, \"meshes\": [{\"file\": \"" + model +
@@ -640,7 +643,43 @@ TEST_CASE("native: an imported glTF saves inline and round-trips", "[native]") {
     CHECK_FALSE(r.scene->objects.empty());
     CHECK_FALSE(r.scene->cameras.empty());
     CHECK_FALSE(r.scene->lights.empty());
+    for (const MeshDesc& m : r.scene->meshes) {
+        CHECK(m.source.file.find("quad_camera_light.gltf") != std::string::npos);
+        CHECK(m.source.scene == 0);
+    }
     check_scene(round_trip(*r.scene, dir, "expanded.ptcr.json"), *r.scene, false);
+    // The meshes were written as references to the model, not as vertex data.
+    std::string text = read_text(dir.file("expanded.ptcr.json"));
+    CHECK(text.find("\"mesh\": 0") != std::string::npos);
+    CHECK(text.find("\"positions\"") == std::string::npos);
+    // Saved again after loading: still references, byte for byte the same file.
+    LoadResult again = load_native_scene(dir.file("expanded.ptcr.json"));
+    REQUIRE(again.scene);
+    CHECK(again.scene->meshes[0].source.file == r.scene->meshes[0].source.file);
+    REQUIRE_FALSE(save_native_scene(*again.scene, dir.file("again.ptcr.json")));
+    CHECK(read_text(dir.file("again.ptcr.json")) == text);
+}
+
+TEST_CASE("native: mesh references to a model that changed are errors on their line", "[native]") {
+    TempDir dir;
+    dir.write("m/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    LoadResult r = load_text(dir, "{\"ptcr\": 1,\n\"meshes\": [\n{\"file\": \"m/tri.obj\", \"mesh\": 3}]}");
+    CHECK_FALSE(r.scene);
+    const Diagnostic* d = find_diag(r, Severity::Error, "has 1 meshes, not 4");
+    REQUIRE(d);
+    CHECK(d->loc.line == 3);
+    r = load_text(dir, "{\"ptcr\": 1, \"meshes\": [{\"file\": \"m/gone.obj\", \"mesh\": 0}]}");
+    CHECK_FALSE(r.scene);
+    CHECK(find_diag(r, Severity::Error, "not found"));
+    // A model saved without its file (authored inline) keeps its vertex data.
+    SceneDesc s;
+    MeshDesc m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.indices = {0, 1, 2};
+    m.source = {dir.file("m/deleted.obj"), -1, 0};
+    s.add_mesh(m);
+    REQUIRE_FALSE(save_native_scene(s, dir.file("inline.json")));
+    CHECK(read_text(dir.file("inline.json")).find("\"positions\"") != std::string::npos);
 }
 
 TEST_CASE("native: unreadable images warn and use the missing texture", "[native]") {

@@ -641,7 +641,58 @@ std::optional<SceneDesc> import_model(Reader& rd, const json& o, const std::stri
         rd.error(fp, "cannot import model file '" + file + "'");
         return std::nullopt;
     }
+    tag_mesh_sources(*r.scene, full.string(), ext == ".obj" ? -1 : scene);
     return std::move(r.scene);
+}
+
+/// Model files loaded for mesh references, each parsed once per scene load.
+struct ModelCache {
+    struct Entry {
+        std::string file;
+        int scene;
+        std::optional<SceneDesc> model;  ///< empty when the file could not be imported
+        std::vector<bool> taken;         ///< meshes already moved out (later references copy)
+    };
+    std::vector<Entry> entries;
+};
+
+/// A reference to one mesh of a model file, as saved for imported meshes:
+/// {"name": ..., "file": "models/x.glb", "scene": 0, "mesh": 3}.
+std::optional<MeshDesc> read_mesh_reference(Reader& rd, const json& o, const std::string& p,
+                                            const fs::path& dir, ModelCache& cache) {
+    static const char* const known[] = {"name", "file", "scene", "mesh"};
+    rd.check_keys(o, p, known);
+    int index = -1;
+    rd.get_int(o, p, "mesh", index, 0, std::numeric_limits<int>::max());
+    if (index < 0) return std::nullopt;  // get_int reported the bad value
+    std::string file;
+    rd.get(o, p, "file", file);
+    int scene = -1;
+    rd.get_int(o, p, "scene", scene, -1, std::numeric_limits<int>::max());
+    std::string key = (dir / fs::path(file)).lexically_normal().string();
+    ModelCache::Entry* e = nullptr;
+    for (auto& c : cache.entries)
+        if (c.file == key && c.scene == scene) e = &c;
+    if (!e) {
+        json ref = json::object({{"file", o.at("file")}});
+        if (scene >= 0) ref["scene"] = scene;
+        cache.entries.push_back({key, scene, import_model(rd, ref, p, dir), {}});
+        e = &cache.entries.back();
+        if (e->model) e->taken.assign(e->model->meshes.size(), false);
+    }
+    if (!e->model) return std::nullopt;  // import_model reported why
+    auto n = e->model->meshes.size();
+    if (static_cast<size_t>(index) >= n) {
+        rd.error(child(p, "mesh"), "model file '" + file + "' has " + std::to_string(n) +
+                                        " meshes, not " + std::to_string(index + 1) +
+                                        " (did it change since the scene was saved?)");
+        return std::nullopt;
+    }
+    auto i = static_cast<size_t>(index);
+    MeshDesc m = e->taken[i] ? e->model->meshes[i] : std::move(e->model->meshes[i]);
+    e->taken[i] = true;
+    if (Reader::member(o, "name")) rd.get(o, p, "name", m.name);
+    return m;
 }
 
 ObjectDesc read_object(Reader& rd, const json& o, const std::string& p,
@@ -757,11 +808,17 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     }
     std::vector<MeshId> mesh_ids(meshes->size(), -1);
     std::vector<size_t> model_entries;
+    ModelCache models;
     for (size_t i = 0; i < meshes->size(); ++i) {
         std::string p = child("/meshes", i);
         const json& e = (*meshes)[i];
         if (!rd.is_object(e, p)) continue;
-        if (Reader::member(e, "file")) {
+        if (Reader::member(e, "file") && Reader::member(e, "mesh")) {
+            if (auto m = read_mesh_reference(rd, e, p, dir, models)) {
+                mesh_ids[i] = static_cast<MeshId>(s.meshes.size());
+                s.meshes.push_back(std::move(*m));
+            }
+        } else if (Reader::member(e, "file")) {
             model_entries.push_back(i);
         } else if (auto m = read_mesh(rd, e, p)) {
             mesh_ids[i] = static_cast<MeshId>(s.meshes.size());
@@ -872,9 +929,19 @@ ojson flat(const std::vector<glm::vec<N, float>>& v) {
     return a;
 }
 
-ojson write_mesh(const MeshDesc& m) {
+ojson write_mesh(const MeshDesc& m, const fs::path& dir) {
     ojson o;
     o["name"] = m.name;
+    std::error_code ec;
+    if (!m.source.file.empty() && m.source.index >= 0 && fs::is_regular_file(m.source.file, ec)) {
+        // An imported mesh whose model file is still there: refer to it instead of copying it.
+        fs::path abs = fs::absolute(fs::path(m.source.file), ec).lexically_normal();
+        fs::path rel = abs.lexically_relative(dir);
+        o["file"] = (rel.empty() ? abs : rel).generic_string();
+        if (m.source.scene >= 0) o["scene"] = m.source.scene;
+        o["mesh"] = m.source.index;
+        return o;
+    }
     o["positions"] = flat(m.positions);
     if (!m.normals.empty()) o["normals"] = flat(m.normals);
     if (!m.tangents.empty()) o["tangents"] = flat(m.tangents);
@@ -978,7 +1045,7 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
     ojson& imgs = root["images"] = ojson::array();
     for (const Image& i : s.images) imgs.push_back(write_image(i, dir, warnings));
     ojson& meshes = root["meshes"] = ojson::array();
-    for (const MeshDesc& m : s.meshes) meshes.push_back(write_mesh(m));
+    for (const MeshDesc& m : s.meshes) meshes.push_back(write_mesh(m, dir));
     return root;
 }
 
