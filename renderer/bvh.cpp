@@ -19,6 +19,7 @@ struct BuildPrim {
 // levels keep larger machines busy). Every subtree writes its nodes into its own vector, and the
 // parent splices them in depth-first order, so the tree is identical for any thread count.
 constexpr uint32_t kParallelMinPrims = 16384;
+constexpr int kMaxBins = 64;
 
 struct Builder {
     const BvhBuildOptions& opt;
@@ -60,38 +61,42 @@ struct Builder {
             if (count <= 0xffff) return make_leaf();
         }
 
-        // Binned SAH over the centroid bounds, on every axis.
+        // Binned SAH over the centroid bounds, on every axis (binned in one pass over the range).
         int best_axis = -1, best_bin = -1;
         float best_cost = kInfinity;
-        const int nb = std::max(2, opt.bins);
-        std::vector<Aabb> bin_box(nb);
-        std::vector<uint32_t> bin_count(nb);
-        std::vector<float> right_area(nb), right_count(nb);
+        const int nb = std::clamp(opt.bins, 2, kMaxBins);
+        Aabb bin_box[3][kMaxBins];
+        uint32_t bin_count[3][kMaxBins] = {};
+        float right_area[kMaxBins], right_count[kMaxBins];
+        Vec3 scale3(0.0f);
         for (int axis = 0; axis < 3; ++axis) {
-            float lo = cbox.lo[axis], hi = cbox.hi[axis];
-            if (!(hi > lo)) continue;  // all centroids equal on this axis
-            float scale = static_cast<float>(nb) / (hi - lo);
-            std::fill(bin_box.begin(), bin_box.end(), Aabb{});
-            std::fill(bin_count.begin(), bin_count.end(), 0u);
-            for (uint32_t i = begin; i < end; ++i) {
-                int b = std::min(nb - 1, static_cast<int>((prims[i].centroid[axis] - lo) * scale));
-                b = std::max(b, 0);
-                bin_box[b].grow(prims[i].box);
-                ++bin_count[b];
+            float extent = cbox.hi[axis] - cbox.lo[axis];
+            scale3[axis] = extent > 0.0f ? static_cast<float>(nb) / extent : 0.0f;
+        }
+        for (uint32_t i = begin; i < end; ++i) {
+            const BuildPrim& bp = prims[i];
+            for (int axis = 0; axis < 3; ++axis) {
+                int b = static_cast<int>((bp.centroid[axis] - cbox.lo[axis]) * scale3[axis]);
+                b = std::clamp(b, 0, nb - 1);
+                bin_box[axis][b].grow(bp.box);
+                ++bin_count[axis][b];
             }
+        }
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(cbox.hi[axis] > cbox.lo[axis])) continue;  // all centroids equal on this axis
             Aabb acc;
             uint32_t cnt = 0;
             for (int b = nb - 1; b > 0; --b) {
-                acc.grow(bin_box[b]);
-                cnt += bin_count[b];
+                acc.grow(bin_box[axis][b]);
+                cnt += bin_count[axis][b];
                 right_area[b] = acc.area();
                 right_count[b] = static_cast<float>(cnt);
             }
             acc = Aabb{};
             cnt = 0;
             for (int b = 0; b < nb - 1; ++b) {
-                acc.grow(bin_box[b]);
-                cnt += bin_count[b];
+                acc.grow(bin_box[axis][b]);
+                cnt += bin_count[axis][b];
                 if (cnt == 0 || right_count[b + 1] == 0) continue;
                 float cost = acc.area() * static_cast<float>(cnt) + right_area[b + 1] * right_count[b + 1];
                 if (cost < best_cost) { best_cost = cost; best_axis = axis; best_bin = b; }
@@ -106,7 +111,7 @@ struct Builder {
         if (best_axis >= 0 && (split_cost < leaf_cost || count > static_cast<uint32_t>(opt.max_leaf_size))) {
             axis = best_axis;
             float lo = cbox.lo[axis];
-            float scale = static_cast<float>(nb) / (cbox.hi[axis] - lo);
+            float scale = scale3[axis];  // the binning above, exactly
             auto it = std::partition(prims.begin() + begin, prims.begin() + end, [&](const BuildPrim& p) {
                 int b = std::max(0, std::min(nb - 1, static_cast<int>((p.centroid[axis] - lo) * scale)));
                 return b <= best_bin;

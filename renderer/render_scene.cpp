@@ -34,6 +34,22 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     const MeshDesc box = make_box_mesh();
     std::vector<PrimInfo> sphere_info;
 
+    {
+        // Reserve the world-space arrays once: large meshes would otherwise be copied on growth.
+        size_t tris = 0, verts = 0;
+        for (const ObjectDesc& o : desc.objects)
+            if (o.shape == ShapeKind::Mesh && o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
+                tris += desc.meshes[static_cast<size_t>(o.mesh)].indices.size() / 3;
+                verts += desc.meshes[static_cast<size_t>(o.mesh)].positions.size();
+            }
+        s.tris_.reserve(tris + 64);
+        s.info_.reserve(tris + 64);
+        s.shading_normals_.reserve(verts);
+        s.shading_uvs_.reserve(verts);
+        s.shading_uvs1_.reserve(verts);
+        s.shading_tangents_.reserve(verts);
+        s.shading_colors_.reserve(verts);
+    }
     for (size_t oi = 0; oi < desc.objects.size(); ++oi) {
         const ObjectDesc& o = desc.objects[oi];
         if (!o.visible) continue;
