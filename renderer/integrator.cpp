@@ -32,7 +32,7 @@ float shadow_transmittance(const RenderScene& scene, Ray ray, float t_max) {
 }
 }  // namespace
 
-Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
+Vec3 PathIntegrator::li(const Ray& camera_ray, Sampler& sampler,
                         TraceCounters& counters) const {
     Vec3 L(0.0f), beta(1.0f);
     Ray ray = camera_ray;

@@ -45,7 +45,7 @@ public:
         : scene_(scene), settings_(settings) {}
 
     /// Radiance along the camera ray. The sampler is positioned after the camera dimensions.
-    Vec3 li(const Ray& camera_ray, IndependentSampler& sampler, TraceCounters& counters) const;
+    Vec3 li(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters) const;
 
     /// First sampler dimension used by li (the camera uses the ones before it).
     static constexpr uint32_t kFirstDimension = 4;

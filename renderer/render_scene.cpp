@@ -170,7 +170,6 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
             l.kind = LightKind::Sphere;
             l.index = p - ntri;
             l.area = s.spheres_[l.index].surface_area();
-            l.two_sided = false;  // the inside of a sphere is not lit by this light
         }
         if (!(l.area > 0.0)) continue;
         s.info_[p].light = static_cast<int32_t>(s.lights_.size());

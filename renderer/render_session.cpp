@@ -112,7 +112,7 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int tile = 0; tile < n_tiles; ++tile) {
         if (cancel_.load(std::memory_order_relaxed)) continue;
-        IndependentSampler sampler(settings_.seed);
+        Sampler sampler(settings_.integrator.sampler, settings_.seed);
         TraceCounters counters;
         uint64_t samples_total = 0, invalid_total = 0;
         const int x0 = (tile % tiles_x) * ts, y0 = (tile / tiles_x) * ts;

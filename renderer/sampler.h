@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "engine/math.h"
+#include "engine/scene_desc.h"
 
 namespace ptcr {
 
@@ -41,6 +42,102 @@ private:
     uint64_t seed_;
     uint64_t key_ = 0;
     uint32_t dim_ = 0;
+};
+
+/// Bits of x in reverse order.
+inline uint32_t reverse_bits(uint32_t x) {
+    x = (x << 16) | (x >> 16);
+    x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+    x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
+    x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
+    x = ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
+    return x;
+}
+
+/// Owen scrambling of a 32-bit base-2 fraction (or index): Burley's hash-based nested uniform
+/// scramble ("Practical Hash-based Owen Scrambling", JCGT 2020). Each bit is flipped depending
+/// only on the bits above it, so stratification of every elementary interval is kept.
+inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+    x = reverse_bits(x);
+    x += seed;  // Laine-Karras style permutation with Burley's constants
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverse_bits(x);
+}
+
+/// The first two dimensions of the Sobol sequence as 32-bit fractions: dimension 0 is the van
+/// der Corput sequence, dimension 1 uses the generator matrix of x + 1 (Pascal's triangle mod 2).
+inline uint32_t sobol_dim0(uint32_t i) { return reverse_bits(i); }
+inline uint32_t sobol_dim1(uint32_t i) {
+    uint32_t r = 0;
+    for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
+        if (i & 1u) r ^= v;
+    return r;
+}
+
+/// Shuffled, Owen-scrambled Sobol points (Burley 2020), padded: each sampler dimension (a 1D
+/// value, or a 2D pair starting at that dimension) gets its own Owen-scrambled (0,2)-sequence
+/// whose sample order is shuffled by an Owen scramble of the index, seeded by (seed, pixel,
+/// dimension). Every power-of-two prefix of a pixel's samples is stratified in each pair;
+/// pairs are decorrelated from each other and from neighbouring pixels.
+class SobolSampler {
+public:
+    explicit SobolSampler(uint64_t seed = 0) : seed_(seed) {}
+    void start(uint64_t pixel_index, uint64_t sample_index, uint32_t dimension = 0) {
+        key_ = mix64(seed_ ^ mix64(pixel_index + 0x632be59bd9b4e019ULL));
+        index_ = static_cast<uint32_t>(sample_index);  // 2^32 samples per pixel before repeating
+        dim_ = dimension;
+    }
+    void set_dimension(uint32_t dimension) { dim_ = dimension; }
+    uint32_t dimension() const { return dim_; }
+
+    float get1d() {
+        uint64_t h = mix64(key_ + 0x9e3779b97f4a7c15ULL * (uint64_t(dim_++) + 1));
+        uint32_t i = owen_scramble(index_, static_cast<uint32_t>(h));
+        return to_float(owen_scramble(sobol_dim0(i), static_cast<uint32_t>(h >> 32)));
+    }
+    Vec2 get2d() {
+        uint64_t h = mix64(key_ + 0x9e3779b97f4a7c15ULL * (uint64_t(dim_) + 1));
+        dim_ += 2;
+        uint32_t i = owen_scramble(index_, static_cast<uint32_t>(h));
+        uint64_t h2 = mix64(h);
+        return {to_float(owen_scramble(sobol_dim0(i), static_cast<uint32_t>(h >> 32))),
+                to_float(owen_scramble(sobol_dim1(i), static_cast<uint32_t>(h2)))};
+    }
+
+private:
+    static float to_float(uint32_t x) { return static_cast<float>(x >> 8) * 0x1p-24f; }
+
+    uint64_t seed_;
+    uint64_t key_ = 0;
+    uint32_t index_ = 0;
+    uint32_t dim_ = 0;
+};
+
+/// The sampler the renderer uses: one of the kinds above, chosen per render (a predictable
+/// branch per value, no virtual call).
+class Sampler {
+public:
+    Sampler(SamplerKind kind, uint64_t seed) : kind_(kind), indep_(seed), sobol_(seed) {}
+    void start(uint64_t pixel_index, uint64_t sample_index, uint32_t dimension = 0) {
+        if (kind_ == SamplerKind::Sobol) sobol_.start(pixel_index, sample_index, dimension);
+        else indep_.start(pixel_index, sample_index, dimension);
+    }
+    void set_dimension(uint32_t d) {
+        if (kind_ == SamplerKind::Sobol) sobol_.set_dimension(d);
+        else indep_.set_dimension(d);
+    }
+    uint32_t dimension() const { return kind_ == SamplerKind::Sobol ? sobol_.dimension() : indep_.dimension(); }
+    float get1d() { return kind_ == SamplerKind::Sobol ? sobol_.get1d() : indep_.get1d(); }
+    Vec2 get2d() { return kind_ == SamplerKind::Sobol ? sobol_.get2d() : indep_.get2d(); }
+    SamplerKind kind() const { return kind_; }
+
+private:
+    SamplerKind kind_;
+    IndependentSampler indep_;
+    SobolSampler sobol_;
 };
 
 }  // namespace ptcr

@@ -7,6 +7,7 @@ add_executable(ptcr_tests
   test_bvh.cpp
   test_geometry.cpp
   test_sampling.cpp
+  test_sobol.cpp
   test_film.cpp
   test_render.cpp
   test_image_io.cpp
@@ -55,6 +56,7 @@ ptcr_cli_test(unknown_command 2 "frobnicate" frobnicate)
 ptcr_cli_test(gltf_scene_index 0 "objects" info --scene 0 ${CMAKE_CURRENT_SOURCE_DIR}/data/gltf/quad_camera_light.gltf)
 ptcr_cli_test(gltf_scene_missing 1 "scene 7 does not exist" info --scene 7 ${CMAKE_CURRENT_SOURCE_DIR}/data/gltf/quad_camera_light.gltf)
 ptcr_cli_test(gltf_scene_negative 2 "--scene" render --scene -1 builtin:cornell)
+ptcr_cli_test(bad_sampler 2 "--sampler" render builtin:cornell --sampler halton)
 ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin:cornell --spp 1 --width 8 -q -o /nonexistent-dir/x.png)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})

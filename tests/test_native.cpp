@@ -206,6 +206,7 @@ void check_scene(const SceneDesc& a, const SceneDesc& b, bool compare_image_name
     CHECK(a.background.color == b.background.color);
     CHECK(a.settings.spp == b.settings.spp);
     CHECK(a.settings.max_bounces == b.settings.max_bounces);
+    CHECK(a.settings.sampler == b.settings.sampler);
     CHECK(a.settings.width == b.settings.width);
     CHECK(a.settings.height == b.settings.height);
 }
@@ -376,6 +377,7 @@ SceneDesc make_everything_scene(const TempDir& dir) {
 
     s.background.color = Vec3(0.01f, 0.02f, 0.03f);
     s.settings.spp = 256;
+    s.settings.sampler = SamplerKind::Sobol;
     s.settings.max_bounces = 5;
     s.settings.width = 320;
     s.settings.height = 200;

@@ -16,7 +16,8 @@ using namespace ptcr;
 namespace {
 
 FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
-                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64) {
+                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
+                    SamplerKind sampler = SamplerKind::Independent) {
     Diagnostics d;
     auto scene = RenderScene::bake(desc, bake, d);
     REQUIRE_FALSE(d.has_errors());
@@ -27,6 +28,7 @@ FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threa
     rs.threads = threads;
     rs.seed = seed;
     rs.max_pass_spp = max_pass;
+    rs.integrator.sampler = sampler;
     Camera cam(desc.cameras.at(0), w, h);
     RenderSession session(scene, cam, rs);
     session.run();
@@ -37,9 +39,45 @@ FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threa
 }  // namespace
 
 TEST_CASE("White furnace: albedo 1 under a uniform environment of 1 renders exactly 1", "[render][furnace]") {
-    FilmSnapshot s = render(make_furnace_scene(1.0f), 32, 32, 16);
-    REQUIRE(s.min_spp == 16);
-    for (size_t i = 0; i < s.rgb.size(); ++i) REQUIRE(std::fabs(s.rgb[i] - 1.0f) < 1e-5f);
+    for (SamplerKind k : {SamplerKind::Independent, SamplerKind::Sobol}) {
+        FilmSnapshot s = render(make_furnace_scene(1.0f), 32, 32, 16, 0, {}, 0, 64, k);
+        REQUIRE(s.min_spp == 16);
+        for (size_t i = 0; i < s.rgb.size(); ++i) REQUIRE(std::fabs(s.rgb[i] - 1.0f) < 1e-5f);
+    }
+}
+
+TEST_CASE("Inside an emitting sphere of albedo 0.5 and emission 0.5 the radiance is 1, for every sampler", "[render][furnace][sobol]") {
+    // pbrt-v4's integrator test: L = Le + albedo L, so L = 0.5 / (1 - 0.5) = 1 everywhere. It
+    // exercises NEE towards the sphere from inside, MIS, Russian roulette and unbounded depth.
+    for (bool analytic : {true, false}) {
+        SceneDesc d;
+        MaterialId m = d.add_material(diffuse_material("glow", Vec3(0.5f), Vec3(0.5f), true));
+        ObjectDesc o;
+        o.material = m;
+        if (analytic) {
+            o.shape = ShapeKind::Sphere;
+        } else {
+            o.shape = ShapeKind::Mesh;
+            MeshDesc mesh = make_sphere_mesh(1.0f, 24, 48);
+            mesh.normals.clear();  // flat facets: shading normals would not conserve energy exactly
+            o.mesh = d.add_mesh(std::move(mesh));
+        }
+        d.add_object(o);
+        CameraDesc c;
+        c.position = {0.1, -0.2, 0.05};
+        c.target = {1, 0.3, 0.2};
+        c.vfov_deg = 90;
+        d.add_camera(c);
+        for (SamplerKind k : {SamplerKind::Independent, SamplerKind::Sobol}) {
+            SceneDesc dd = d;
+            FilmSnapshot s = render(dd, 16, 16, 256, 0, {}, 1, 64, k);
+            double sum = 0;
+            for (float v : s.rgb) sum += v;
+            double mean = sum / static_cast<double>(s.rgb.size());
+            INFO((analytic ? "analytic" : "mesh") << " sphere, sampler " << static_cast<int>(k) << ": mean " << mean);
+            CHECK(mean == Approx(1.0).epsilon(0.01));
+        }
+    }
 }
 
 TEST_CASE("Furnace through --background: albedo 0.5 gives 0.5 on the sphere", "[render][furnace]") {

@@ -35,6 +35,8 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)");
     cmd->add_option("--max-bounces", o.max_bounces,
                     "Maximum scattering events per path (0: emitters only, 1: direct light)");
+    cmd->add_option("--sampler", o.sampler, "Sampler: independent or sobol (default: the scene's, else independent)")
+        ->check(CLI::IsMember({"independent", "sobol"}));
     cmd->add_option("--scene", o.gltf_scene, "glTF: index of the scene to load (default: the file's default)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--camera", o.camera, "Camera by name or index (default: the scene's first)");
@@ -114,6 +116,8 @@ int run_render(const RenderOptions& o) {
     rs.seed = o.seed;
     rs.threads = o.threads;
     rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc->settings.max_bounces;
+    rs.integrator.sampler = o.sampler.empty() ? desc->settings.sampler
+                            : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
 
     Camera camera(*cam, w, h);
     RenderSession session(scene, camera, rs);

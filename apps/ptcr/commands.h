@@ -9,6 +9,7 @@ namespace ptcr::cli {
 struct RenderOptions {
     std::string scene;
     int gltf_scene = -1;  ///< --scene N
+    std::string sampler;  ///< --sampler; empty = the scene's setting
     std::string output;
     long long spp = -1;  ///< -1 = not given
     double time = 0.0;

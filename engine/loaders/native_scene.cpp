@@ -91,6 +91,7 @@ const char* const kLightKinds[] = {"point", "spot", "directional"};
 const char* const kTextureKinds[] = {"image", "checker"};
 const char* const kWrapModes[] = {"repeat", "clamp_to_edge", "mirrored_repeat"};
 const char* const kFilterModes[] = {"nearest", "linear"};
+const char* const kSamplers[] = {"independent", "sobol"};
 
 // --- Base64 (images without a file are embedded as PNG data URIs) -----------------------
 
@@ -849,10 +850,13 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     }
     const json* st = Reader::member(root, "settings");
     if (st && rd.is_object(*st, "/settings")) {
-        static const char* const sknown[] = {"spp", "max_bounces", "width", "height"};
+        static const char* const sknown[] = {"spp", "max_bounces", "width", "height", "sampler"};
         rd.check_keys(*st, "/settings", sknown);
         rd.get_int(*st, "/settings", "spp", s.settings.spp, 1, 1 << 24);
         rd.get_int(*st, "/settings", "max_bounces", s.settings.max_bounces, 0, 1 << 16);
+        int sampler = static_cast<int>(s.settings.sampler);
+        rd.get_enum(*st, "/settings", "sampler", sampler, kSamplers);
+        s.settings.sampler = static_cast<SamplerKind>(sampler);
         rd.get_int(*st, "/settings", "width", s.settings.width, 0, 1 << 16);
         rd.get_int(*st, "/settings", "height", s.settings.height, 0, 1 << 16);
     }
@@ -992,6 +996,7 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
     root["name"] = s.name;
     root["settings"] = {{"spp", s.settings.spp},
                         {"max_bounces", s.settings.max_bounces},
+                        {"sampler", kSamplers[static_cast<int>(s.settings.sampler)]},
                         {"width", s.settings.width},
                         {"height", s.settings.height}};
     root["background"] = {{"color", fvec(s.background.color)}};
