@@ -1,4 +1,5 @@
 add_library(ptcr_renderer STATIC
+  aov.cpp
   bsdf_tables.cpp
   bvh.cpp
   camera.cpp

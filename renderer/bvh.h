@@ -40,8 +40,9 @@ public:
 
     /// Closest-hit traversal. `test(prim, t_max)` intersects primitive `prim` and returns the
     /// hit distance if it is less than t_max (and records the hit itself), else a value >= t_max.
+    /// `visited`, when given, counts the nodes whose boxes were tested (debug cost view).
     template <class PrimTest>
-    void traverse(const Ray& ray, float t_max, PrimTest&& test) const;
+    void traverse(const Ray& ray, float t_max, PrimTest&& test, uint32_t* visited = nullptr) const;
 
     /// Any-hit traversal: stops at the first primitive for which `test(prim, t_max)` is true.
     template <class PrimTest>
@@ -55,7 +56,7 @@ private:
 
 // ---------------------------------------------------------------------------------------------
 template <class PrimTest>
-void Bvh::traverse(const Ray& ray, float t_max, PrimTest&& test) const {
+void Bvh::traverse(const Ray& ray, float t_max, PrimTest&& test, uint32_t* visited) const {
     if (nodes_.empty()) return;
     Vec3 inv_d = 1.0f / ray.d;
     const bool neg[3] = {inv_d.x < 0, inv_d.y < 0, inv_d.z < 0};
@@ -64,6 +65,7 @@ void Bvh::traverse(const Ray& ray, float t_max, PrimTest&& test) const {
     uint32_t current = 0;
     for (;;) {
         const BvhNode& n = nodes_[current];
+        if (visited) ++*visited;
         float t_enter;
         if (intersect_aabb({n.lo, n.hi}, ray.o, inv_d, t_max, &t_enter)) {
             if (n.count > 0) {

@@ -16,6 +16,8 @@ public:
     /// sample `u_lens` in [0,1)^2. The direction is normalized.
     Ray generate_ray(float fx, float fy, Vec2 u_lens) const;
     bool has_depth_of_field() const { return lens_radius_ > 0.0f; }
+    /// The angle (radians) one pixel subtends at the centre of the image.
+    float pixel_spread() const { return 2.0f * tan_half_v_ / static_cast<float>(height_); }
     int width() const { return width_; }
     int height() const { return height_; }
 

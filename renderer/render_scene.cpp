@@ -266,6 +266,22 @@ bool RenderScene::occluded(const Ray& caller_ray, float t_max) const {
     return false;
 }
 
+uint32_t RenderScene::traversal_cost(const Ray& caller_ray) const {
+    const UnitRay unit = to_unit(caller_ray);
+    uint32_t nodes = 0, prims = 0;
+    auto test = [&](uint32_t prim, float tm) {
+        ++prims;
+        return intersect_prim(prim, unit.ray, tm, nullptr);
+    };
+    if (use_bvh_) {
+        bvh_.traverse(unit.ray, kInfinity, test, &nodes);
+    } else {
+        float t_max = kInfinity;
+        for (uint32_t p = 0; p < info_.size(); ++p) t_max = std::fmin(t_max, test(p, t_max));
+    }
+    return nodes + prims;
+}
+
 SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ray) const {
     SurfaceInteraction si;
     si.t = h.t;

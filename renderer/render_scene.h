@@ -68,6 +68,8 @@ public:
     std::optional<SurfaceInteraction> intersect(const Ray& ray, float t_max = kInfinity) const;
     /// True if anything is hit over t in (0, t_max).
     bool occluded(const Ray& ray, float t_max) const;
+    /// Work a closest-hit query does: BVH nodes visited plus primitives tested (debug view).
+    uint32_t traversal_cost(const Ray& ray) const;
 
     const Material& material(int32_t id) const { return materials_[static_cast<size_t>(id)]; }
     /// Evaluates the hit's material: textures, vertex colour, normal map, alpha.

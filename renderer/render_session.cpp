@@ -1,5 +1,7 @@
 #include "renderer/render_session.h"
 
+#include "renderer/aov.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -108,6 +110,9 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
     const int n_tiles = tiles_x * tiles_y;
     const int threads = settings_.threads > 0 ? settings_.threads : omp_get_num_procs();
     const PathIntegrator integrator(*scene_, settings_.integrator);
+    const DebugView view = settings_.integrator.debug_view;
+    const bool debug = is_surface_debug_view(view);
+    const float spread = camera_.pixel_spread();
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int tile = 0; tile < n_tiles; ++tile) {
@@ -128,7 +133,8 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
                     Ray ray = camera_.generate_ray(static_cast<float>(x) + u_pix.x,
                                                    static_cast<float>(y) + u_pix.y, u_lens);
                     sampler.set_dimension(PathIntegrator::kFirstDimension);
-                    Vec3 L = integrator.li(ray, sampler, counters);
+                    Vec3 L = debug ? debug_view_color(*scene_, view, ray, sampler, spread)
+                                   : integrator.li(ray, sampler, counters);
                     if (!is_finite(L)) {
                         ++invalid_total;
                         {

@@ -8,6 +8,7 @@ add_executable(ptcr_tests
   test_geometry.cpp
   test_sampling.cpp
   test_sobol.cpp
+  test_aov.cpp
   test_film.cpp
   test_render.cpp
   test_image_io.cpp

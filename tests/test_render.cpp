@@ -72,7 +72,7 @@ TEST_CASE("Inside an emitting sphere of albedo 0.5 and emission 0.5 the radiance
             SceneDesc dd = d;
             FilmSnapshot s = render(dd, 16, 16, 256, 0, {}, 1, 64, k);
             double sum = 0;
-            for (float v : s.rgb) sum += v;
+            for (float v : s.rgb) sum += static_cast<double>(v);
             double mean = sum / static_cast<double>(s.rgb.size());
             INFO((analytic ? "analytic" : "mesh") << " sphere, sampler " << static_cast<int>(k) << ": mean " << mean);
             CHECK(mean == Approx(1.0).epsilon(0.01));

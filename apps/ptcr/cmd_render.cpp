@@ -10,6 +10,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "progress.h"
+#include "renderer/aov.h"
 #include "renderer/image_io.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
@@ -19,6 +20,28 @@ namespace ptcr::cli {
 namespace {
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 64ll * 1024 * 1024;
+constexpr int kAovSpp = 16;
+
+// Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image.
+std::optional<std::string> write_aov_images(const RenderScene& scene, const Camera& camera,
+                                            const std::string& output, uint64_t seed, int threads) {
+    AovImages a = render_aovs(scene, camera, kAovSpp, seed, threads);
+    std::filesystem::path base(output);
+    base.replace_extension();
+    auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {
+        ImageRgbF img{a.width, a.height, {}};
+        img.rgb.resize(static_cast<size_t>(a.width) * static_cast<size_t>(a.height) * 3);
+        for (size_t i = 0; i < img.rgb.size() / 3; ++i)
+            for (size_t c = 0; c < 3; ++c) img.rgb[3 * i + c] = data[comps == 3 ? 3 * i + c : i];
+        std::string path = base.string() + "." + name + ".exr";
+        if (auto err = write_image(path, img, DisplaySettings{})) return path + ": " + *err;
+        return std::nullopt;
+    };
+    for (auto [name, data, comps] : {std::tuple{"albedo", &a.albedo, 3}, std::tuple{"normal", &a.normal, 3},
+                                     std::tuple{"depth", &a.depth, 1}, std::tuple{"position", &a.position, 3}})
+        if (auto err = write(name, *data, comps)) return err;
+    return std::nullopt;
+}
 }  // namespace
 
 void add_render_command(CLI::App& app, RenderOptions& o) {
@@ -37,6 +60,10 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
                     "Maximum scattering events per path (0: emitters only, 1: direct light)");
     cmd->add_option("--sampler", o.sampler, "Sampler: independent or sobol (default: the scene's, else independent)")
         ->check(CLI::IsMember({"independent", "sobol"}));
+    cmd->add_option("--debug-view", o.debug_view,
+                    "Render a debug view instead: normals, uv, front-back, depth, bvh-cost, wireframe, albedo")
+        ->check(CLI::IsMember({"normals", "uv", "front-back", "depth", "bvh-cost", "wireframe", "albedo"}));
+    cmd->add_flag("--aov", o.aov, "Also write OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr");
     cmd->add_option("--scene", o.gltf_scene, "glTF: index of the scene to load (default: the file's default)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--camera", o.camera, "Camera by name or index (default: the scene's first)");
@@ -62,7 +89,8 @@ int run_render(const RenderOptions& o) {
     if (o.threads < 0 || o.threads > 4096) return usage("--threads must be between 0 (all) and 4096");
     if (o.max_bounces < -1 || o.max_bounces > 100000) return usage("--max-bounces must be between 0 and 100000");
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return usage("--exposure must be between -100 and 100 EV");
-    auto tonemap = parse_tonemap(o.tonemap);
+    // Debug views show their values as they are; images are tone mapped.
+    auto tonemap = parse_tonemap(!o.tonemap.empty() ? o.tonemap : o.debug_view.empty() ? "neutral" : "none");
     if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral");
     std::optional<Vec3> background;
     if (!o.background.empty()) {
@@ -116,6 +144,12 @@ int run_render(const RenderOptions& o) {
     rs.seed = o.seed;
     rs.threads = o.threads;
     rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc->settings.max_bounces;
+    static const std::pair<const char*, DebugView> kViews[] = {
+        {"normals", DebugView::ShadingNormal}, {"uv", DebugView::Uv}, {"front-back", DebugView::FrontBack},
+        {"depth", DebugView::Depth}, {"bvh-cost", DebugView::BvhCost}, {"wireframe", DebugView::Wireframe},
+        {"albedo", DebugView::Albedo}};
+    for (const auto& [name, view] : kViews)
+        if (o.debug_view == name) rs.integrator.debug_view = view;
     rs.integrator.sampler = o.sampler.empty() ? desc->settings.sampler
                             : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
 
@@ -150,6 +184,12 @@ int run_render(const RenderOptions& o) {
     if (auto err = write_image(output, img, display)) {
         std::fprintf(stderr, "error: %s: %s\n", output.c_str(), err->c_str());
         return kExitFailure;
+    }
+    if (o.aov) {
+        if (auto err = write_aov_images(*scene, camera, output, rs.seed, rs.threads)) {
+            std::fprintf(stderr, "error: %s\n", err->c_str());
+            return kExitFailure;
+        }
     }
     const double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
     auto effects = scene->effects().names();

@@ -10,6 +10,8 @@ struct RenderOptions {
     std::string scene;
     int gltf_scene = -1;  ///< --scene N
     std::string sampler;  ///< --sampler; empty = the scene's setting
+    std::string debug_view;  ///< --debug-view
+    bool aov = false;        ///< --aov: also write albedo, normal, depth and position EXRs
     std::string output;
     long long spp = -1;  ///< -1 = not given
     double time = 0.0;
@@ -22,7 +24,7 @@ struct RenderOptions {
     std::string stats;
     bool quiet = false;
     double exposure = 0.0;
-    std::string tonemap = "neutral";
+    std::string tonemap;  ///< empty: neutral, or none for debug views
     bool no_bvh = false;
 };
 
