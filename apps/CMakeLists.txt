@@ -3,6 +3,7 @@ add_executable(ptcr
   ptcr/cli_common.cpp
   ptcr/cmd_render.cpp
   ptcr/cmd_info.cpp
+  ptcr/render_lights.cpp
   ptcr/progress.cpp
 )
 target_link_libraries(ptcr PRIVATE ptcr_renderer CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)

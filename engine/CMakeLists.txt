@@ -2,6 +2,7 @@ add_library(ptcr_engine STATIC
   math.cpp
   diagnostics.cpp
   scene_desc.cpp
+  background.cpp
   mesh_shapes.cpp
   builtin_scenes.cpp
   scene_loader.cpp

@@ -20,7 +20,8 @@ constexpr std::string_view kBuiltinPrefix = "builtin:";
 // Model files often come without any light: preview them under a uniform white environment
 // rather than render black.
 void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec) {
-    bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f;
+    bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f || s.sun.enabled ||
+               s.background.kind != BackgroundDesc::Kind::Constant;
     // Untextured emitters are light sources; emissive textures (glowing details) are not.
     for (const MaterialDesc& m : s.materials)
         lit = lit || (max_component(m.emission) > 0.0f && !m.emissive_texture.present());

@@ -2,6 +2,8 @@ add_library(ptcr_renderer STATIC
   bsdf_tables.cpp
   bvh.cpp
   camera.cpp
+  distribution2d.cpp
+  environment.cpp
   film.cpp
   image_io.cpp
   integrator.cpp
@@ -9,10 +11,14 @@ add_library(ptcr_renderer STATIC
   lobes.cpp
   material_eval.cpp
   pbr_bsdf.cpp
+  punctual.cpp
   render_scene.cpp
   render_session.cpp
   sampling.cpp
+  scene_lighting.cpp
+  sky.cpp
   sphere.cpp
+  sun.cpp
   texture.cpp
   tonemap.cpp
   triangle.cpp

@@ -22,6 +22,9 @@ enum class Effect : uint32_t {
     Sheen = 1u << 11,
     Unlit = 1u << 12,
     PunctualLights = 1u << 13,
+    EnvironmentMap = 1u << 14,  ///< an HDR environment map, importance-sampled
+    Sky = 1u << 15,             ///< the analytic daylight sky
+    Sun = 1u << 16,             ///< the sun disk (or a delta sun)
 };
 
 class EffectSet {
@@ -45,6 +48,8 @@ inline std::vector<std::string> EffectSet::names() const {
         {Effect::Transmission, "transmission"},           {Effect::Volumes, "volumes"},
         {Effect::Specular, "specular"},                   {Effect::Sheen, "sheen"},
         {Effect::Unlit, "unlit"},                         {Effect::PunctualLights, "punctual_lights"},
+        {Effect::EnvironmentMap, "environment_map"},     {Effect::Sky, "sky"},
+        {Effect::Sun, "sun"},
     };
     std::vector<std::string> out;
     for (const auto& [e, name] : kNames)

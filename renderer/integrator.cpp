@@ -56,8 +56,8 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
             beta *= glm::exp(-sigma * si->t * glm::length(ray.d));
         }
         if (!si) {
-            // Escaped: the constant environment is reached only by BSDF sampling (weight 1).
-            L += beta * scene_.background();
+            // Escaped: background, environment and sun (MIS-weighted against light sampling).
+            L += beta * escaped_radiance(scene_, ray.d, prev_bsdf_pdf, depth > 0 && !specular_bounce);
             break;
         }
         const Vec3 wo = -glm::normalize(ray.d);
@@ -109,7 +109,7 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                     float tr = shadow_transmittance(scene_, spawn_ray_to(si->sp, ls->point), 1.0f);
                     if (tr > 0.0f) {
                         float pb = bsdf.pdf(wo, ls->wi);
-                        float w = power_heuristic(ls->pdf, pb);
+                        float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, pb);
                         L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
                     }
                 }

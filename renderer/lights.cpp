@@ -3,11 +3,13 @@
 #include <cmath>
 
 #include "renderer/render_scene.h"
+#include "renderer/scene_lighting.h"
 #include "renderer/triangle.h"
 
 namespace ptcr {
 
 double Light::power() const {
+    if (!is_area()) return flux;
     // Radiance L over a hemisphere: pi L per unit area, or 2 pi L / 3 when it scales with cos.
     const double per_area = cosine ? 2.0 * M_PI / 3.0 : M_PI;
     return (two_sided ? 2.0 : 1.0) * per_area * area * double(luminance(emission));
@@ -53,6 +55,42 @@ float ellipsoid_area_pdf(const SphereShape& s, const Vec3d& p_object) {
     return static_cast<float>(1.0 / (4.0 * M_PI * jac));
 }
 
+// The non-area lights; the returned pdf excludes the selection pmf.
+std::optional<LightSample> sample_distant_or_punctual(const RenderScene& scene, const Light& light,
+                                                      const Vec3& ref, Vec2 u) {
+    const SceneLighting& lt = scene.lighting();
+    LightSample s;
+    s.point.error = Vec3(0.0f);
+    s.point.planar_prim = kNoPrim;
+    if (light.kind == LightKind::Punctual) {
+        auto ps = sample_punctual(lt.punctual[light.index], ref, lt.far_distance(ref));
+        if (!ps) return std::nullopt;
+        s.wi = ps->wi;
+        s.le = ps->li;
+        s.pdf = 1.0f;
+        s.delta = true;
+        s.point.p = ps->p;
+        return s;
+    }
+    if (light.kind == LightKind::Sun) {
+        DistantSample ds = lt.sun->sample(u);
+        s.wi = ds.wi;
+        s.le = ds.le;
+        s.pdf = ds.pdf;
+        s.delta = ds.delta;
+    } else {
+        auto es = lt.env->sample(u);
+        if (!es) return std::nullopt;
+        s.wi = es->wi;
+        s.le = es->le;
+        s.pdf = es->pdf;
+    }
+    if (!(s.pdf > 0.0f) || !std::isfinite(s.pdf)) return std::nullopt;
+    s.point.p = ref + s.wi * lt.far_distance(ref);
+    s.point.ng = -s.wi;
+    return s;
+}
+
 }  // namespace
 
 std::optional<LightSample> sample_light(const RenderScene& scene, const SurfacePoint& ref,
@@ -62,6 +100,11 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
     size_t li = ls.sample(u_choose);
     float pmf = ls.pmf(li);
     const Light& light = scene.lights()[li];
+    if (!light.is_area()) {
+        auto s = sample_distant_or_punctual(scene, light, ref.p, u);
+        if (s) s->pdf *= pmf;
+        return s;
+    }
     LightSample s;
     float pdf = 0.0f;
     if (light.kind == LightKind::Triangle) {
@@ -118,6 +161,7 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
 float light_pdf(const RenderScene& scene, uint32_t li, const Vec3& ref_p, const Vec3& p_light,
                 const Vec3& ng_light) {
     const Light& light = scene.lights()[li];
+    if (!light.is_area()) return 0.0f;  // not hit by rays: see infinite_light_pdf
     float pmf = scene.light_sampler().pmf(li);
     if (light.kind == LightKind::Triangle)
         return pmf * area_to_solid_angle(static_cast<float>(1.0 / light.area), ref_p, p_light, ng_light);
@@ -131,6 +175,42 @@ float light_pdf(const RenderScene& scene, uint32_t li, const Vec3& ref_p, const 
     }
     Vec3d p_obj = glm::normalize(transform_point(sph.object_from_world, Vec3d(p_light)));
     return pmf * area_to_solid_angle(ellipsoid_area_pdf(sph, p_obj), ref_p, p_light, ng_light);
+}
+
+}  // namespace ptcr
+
+namespace ptcr {
+
+float infinite_light_pdf(const RenderScene& scene, const Vec3& w) {
+    const SceneLighting& lt = scene.lighting();
+    const LightSampler& ls = scene.light_sampler();
+    float pdf = 0.0f;
+    if (lt.env_light >= 0) pdf += ls.pmf(size_t(lt.env_light)) * lt.env->pdf(w);
+    if (lt.sun_light >= 0 && !lt.sun->delta()) pdf += ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w);
+    return pdf;
+}
+
+Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis) {
+    const SceneLighting& lt = scene.lighting();
+    Vec3 L = lt.background;
+    if (!lt.env && !lt.sun) return L;
+    const float len = glm::length(d);
+    if (!(len > 0.0f)) return L;
+    const Vec3 w = d / len;
+    const LightSampler& ls = scene.light_sampler();
+    if (lt.env) {
+        Vec3 le = lt.env->eval(w);
+        if (mis && lt.env_light >= 0 && le != Vec3(0.0f))
+            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.env_light)) * lt.env->pdf(w));
+        L += le;
+    }
+    if (lt.sun && !lt.sun->delta()) {
+        Vec3 le = lt.sun->eval(w);
+        if (mis && lt.sun_light >= 0 && le != Vec3(0.0f))
+            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w));
+        L += le;
+    }
+    return L;
 }
 
 }  // namespace ptcr

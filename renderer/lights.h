@@ -1,6 +1,7 @@
 #pragma once
-// Emitters and their sampling. Emissive triangles and spheres are area lights, chosen with
-// probability proportional to their power.
+// Emitters and their sampling. Emissive triangles and spheres are area lights; the sun,
+// environment (map or sky) and punctual lights (renderer/scene_lighting.h) join them in one
+// LightSampler, every light chosen with probability proportional to its power (docs/lights.md).
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -13,7 +14,12 @@ namespace ptcr {
 
 class RenderScene;
 
-enum class LightKind : uint8_t { Triangle, Sphere };
+enum class LightKind : uint8_t {
+    Triangle, Sphere,           ///< area lights
+    Punctual,                   ///< point, spot or directional (delta); index into punctual()
+    Sun,                        ///< the sun disk (or a delta when its size is 0)
+    Environment,                ///< the environment map or baked sky
+};
 
 struct Light {
     LightKind kind = LightKind::Triangle;
@@ -23,7 +29,9 @@ struct Light {
     bool two_sided = false;
     bool cosine = false;  ///< radiance scales with |cos| to the normal
     double area = 0.0;
+    double flux = 0.0;    ///< non-area lights: the power estimate used for selection
     double power() const;
+    bool is_area() const { return kind == LightKind::Triangle || kind == LightKind::Sphere; }
 };
 
 /// A light sample as seen from a reference point.
@@ -32,6 +40,7 @@ struct LightSample {
     Vec3 wi;            ///< unit direction from the reference point to the light point
     float pdf;          ///< solid-angle density, including the probability of choosing the light
     SurfacePoint point; ///< the point on the light (for the shadow ray)
+    bool delta = false; ///< a delta light: pdf is the selection probability, no MIS
 };
 
 class LightSampler {
@@ -60,5 +69,15 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
 /// (geometric normal `ng_light`) on light `light` from `ref_p`; includes the selection pmf.
 float light_pdf(const RenderScene& scene, uint32_t light, const Vec3& ref_p, const Vec3& p_light,
                 const Vec3& ng_light);
+
+/// Solid-angle density (with the selection pmf) with which sample_light produces the unit
+/// direction `w` from the environment and the sun together (0 for absent or delta lights).
+float infinite_light_pdf(const RenderScene& scene, const Vec3& w);
+
+/// Radiance arriving along a ray that escapes the scene in direction `d`: the constant
+/// background, the environment and the sun. With `mis`, the environment and the sun are
+/// weighted against light sampling for a direction drawn from a BSDF with solid-angle density
+/// `bsdf_pdf` (power heuristic); without it (camera rays, specular bounces) they count fully.
+Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis);
 
 }  // namespace ptcr

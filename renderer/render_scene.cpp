@@ -21,11 +21,6 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     // Materials: index 0 is the default grey; scene materials follow.
     s.materials_.push_back(Material{});
     for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_.size(), loc, diag, s.effects_));
-    if (!desc.lights.empty()) {
-        s.effects_.add(Effect::PunctualLights);
-        diag.warning(loc, std::to_string(desc.lights.size()) +
-                              " punctual light(s) (point, spot, directional) are not rendered yet");
-    }
     auto material_index = [&](MaterialId id) -> int32_t {
         return (id >= 0 && static_cast<size_t>(id) < desc.materials.size()) ? id + 1 : 0;
     };
@@ -160,11 +155,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
         s.info_[p].light = static_cast<int32_t>(s.lights_.size());
         s.lights_.push_back(l);
     }
-    s.light_sampler_.build(s.lights_);
     if (!s.lights_.empty()) s.effects_.add(Effect::EmissiveGeometry);
-
-    s.background_ = sanitize_color(opt.background_override.value_or(desc.background.color), 1e30f);
-    if (max_component(s.background_) > 0.0f) s.effects_.add(Effect::Background);
 
     // One BVH over triangles, then spheres.
     std::vector<Aabb> bounds;
@@ -180,6 +171,10 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.bvh_.build(bounds);
     s.bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s.use_bvh_ = opt.use_bvh;
+
+    // Background, sun and punctual lights join the area lights (renderer/scene_lighting.h).
+    s.lighting_ = bake_lighting(desc, opt.background_override, s.bounds_, s.lights_, s.effects_, diag);
+    s.light_sampler_.build(s.lights_);
     return scene;
 }
 

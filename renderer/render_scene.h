@@ -12,6 +12,7 @@
 #include "renderer/effects.h"
 #include "renderer/lights.h"
 #include "renderer/material.h"
+#include "renderer/scene_lighting.h"
 #include "renderer/sphere.h"
 #include "renderer/texture.h"
 
@@ -77,7 +78,10 @@ public:
     const TextureStore& textures() const { return textures_; }
     const std::vector<Light>& lights() const { return lights_; }
     const LightSampler& light_sampler() const { return light_sampler_; }
-    const Vec3& background() const { return background_; }
+    /// Constant background radiance (black when the background is a map or sky).
+    const Vec3& background() const { return lighting_.background; }
+    /// Background, sun and punctual lights.
+    const SceneLighting& lighting() const { return lighting_; }
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
     const Bvh& bvh() const { return bvh_; }
@@ -112,7 +116,7 @@ private:
     LightSampler light_sampler_;
     Bvh bvh_;
     bool use_bvh_ = true;
-    Vec3 background_{0.0f};
+    SceneLighting lighting_;
     EffectSet effects_;
     Aabb bounds_;
     double bvh_build_seconds_ = 0.0;

@@ -186,8 +186,10 @@ TEST_CASE("scn: primitives follow PTCR 2.0's scale semantics") {
     CHECK(near(c.target, {-4, 1, 5}));
     CHECK(near(c.up, {0, 1, 0}));
     CHECK(c.vfov_deg == Approx(60.0));
-    CHECK(near(s.background.color, Vec3(0.36f, 0.49f, 1.0f) * 1.001f * 1.25f));
-    CHECK(find_diag(r, Severity::Warning, "analytic sky"));
+    // The procedural sky maps onto the daylight sky and its sun (sun_pos 0: the zenith).
+    CHECK(s.background.kind == BackgroundDesc::Kind::Sky);
+    CHECK(s.sun.enabled);
+    CHECK(s.sun.elevation_deg == Approx(90.0f));
     CHECK(find_diag(r, Severity::Warning, "cam_exp"));
     CHECK_FALSE(find_diag(r, Severity::Warning, "fog"));
     CHECK(s.settings.max_bounces == 5);

@@ -43,7 +43,19 @@ int run_info(const InfoOptions& opt) {
                                   {"base_color", {m.base_color.x, m.base_color.y, m.base_color.z}},
                                   {"emission", {m.emission.x, m.emission.y, m.emission.z}}});
     }
-    j["lights"] = {{"emissive_primitives", scene->lights().size()}, {"total_power_lum", power}};
+    const SceneLighting& lt = scene->lighting();
+    size_t area = 0;
+    for (const Light& l : scene->lights()) area += l.is_area() ? 1 : 0;
+    static const char* const kBg[] = {"constant", "map", "sky"};
+    j["lights"] = {{"emissive_primitives", area}, {"punctual", lt.punctual.size()},
+                   {"sun", lt.sun.has_value()}, {"environment", lt.env_light >= 0},
+                   {"total_power_lum", power}};
+    if (lt.sun) {
+        const Vec3& e = lt.sun->irradiance();
+        j["sun"] = {{"irradiance", {e.x, e.y, e.z}}, {"delta", lt.sun->delta()}};
+    }
+    j["background_kind"] = kBg[static_cast<int>(lt.background_kind)];
+    if (lt.env) j["environment"] = {{"source", lt.env_source}, {"width", lt.env->width()}, {"height", lt.env->height()}};
     j["cameras"] = nlohmann::json::array();
     for (const CameraDesc& c : desc->cameras)
         j["cameras"].push_back({{"name", c.name},
@@ -78,7 +90,14 @@ int run_info(const InfoOptions& opt) {
                     c.position.x, c.position.y, c.position.z, c.target.x, c.target.y, c.target.z, c.vfov_deg,
                     effective_aperture_radius(c) > 0 ? "  thin lens" : "");
     }
-    std::printf("lights     %zu emissive primitives, total power %g (luminance W)\n", scene->lights().size(), power);
+    std::printf("lights     %zu emissive primitives, %zu punctual%s%s, total power %g (luminance W)\n", area,
+                lt.punctual.size(), lt.sun ? ", sun" : "", lt.env_light >= 0 ? ", environment" : "", power);
+    if (lt.sun)
+        std::printf("  sun      irradiance (%g, %g, %g)%s\n", double(lt.sun->irradiance().x), double(lt.sun->irradiance().y),
+                    double(lt.sun->irradiance().z), lt.sun->delta() ? ", delta (hard shadows)" : "");
+    if (lt.env)
+        std::printf("  env      %s %s (%dx%d table)\n", kBg[static_cast<int>(lt.background_kind)], lt.env_source.c_str(),
+                    lt.env->width(), lt.env->height());
     std::printf("materials  %zu\n", desc->materials.size());
     for (const MaterialDesc& m : desc->materials)
         std::printf("  '%s'  base (%g, %g, %g)%s\n", m.name.c_str(), double(m.base_color.x), double(m.base_color.y),

@@ -43,6 +43,7 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
     cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default)");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
+    add_light_options(cmd, o);
 }
 
 int run_render(const RenderOptions& o) {
@@ -65,6 +66,7 @@ int run_render(const RenderOptions& o) {
         background = parse_rgb(o.background);
         if (!background) return usage("--background needs R,G,B: three non-negative numbers, e.g. 1,1,1");
     }
+    if (auto e = check_light_options(o)) return usage(*e);
     std::string output = o.output;
     if (!output.empty() && !image_format_for(output))
         return usage("unknown output format '" + output + "' (use .png, .exr or .pfm)");
@@ -77,6 +79,7 @@ int run_render(const RenderOptions& o) {
     bake.background_override = background;
     bake.use_bvh = !o.no_bvh;
     Diagnostics diag;
+    apply_light_options(*desc, o, diag);
     auto t_bake = std::chrono::steady_clock::now();
     auto scene = RenderScene::bake(*desc, bake, diag);
     double bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_bake).count();
@@ -173,6 +176,7 @@ int run_render(const RenderOptions& o) {
         j["triangles"] = scene->triangle_count();
         j["spheres"] = scene->sphere_count();
         j["lights"] = scene->lights().size();
+        j["sky_bake_seconds"] = scene->lighting().sky_bake_seconds;
         j["bvh_nodes"] = scene->bvh().nodes().size();
         j["bvh"] = bake.use_bvh;
         std::string tmp = o.stats + ".tmp-ptcr";

@@ -2,7 +2,11 @@
 // The ptcr subcommands. Each registers its options on the CLI11 app and runs after parsing.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <string>
+
+#include "engine/diagnostics.h"
+#include "engine/scene_desc.h"
 
 namespace ptcr::cli {
 
@@ -22,9 +26,18 @@ struct RenderOptions {
     double exposure = 0.0;
     std::string tonemap = "neutral";
     bool no_bvh = false;
+    // Lighting (render_lights.cpp).
+    std::string env;
+    std::optional<double> env_intensity, env_rotation, sun_elevation, sun_azimuth, turbidity;
+    bool sky = false;
 };
 
 void add_render_command(CLI::App& app, RenderOptions& opt);
+void add_light_options(CLI::App* cmd, RenderOptions& o);
+/// A usage error in the lighting options, if any.
+std::optional<std::string> check_light_options(const RenderOptions& o);
+/// Applies --env, --sky, --sun-*, --turbidity to the loaded scene.
+void apply_light_options(SceneDesc& s, const RenderOptions& o, Diagnostics& diag);
 int run_render(const RenderOptions& opt);
 
 struct InfoOptions {

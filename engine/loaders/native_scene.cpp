@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/background.h"
 #include "engine/loaders/gltf_loader.h"
 #include "engine/loaders/obj_loader.h"
 
@@ -91,6 +92,7 @@ const char* const kLightKinds[] = {"point", "spot", "directional"};
 const char* const kTextureKinds[] = {"image", "checker"};
 const char* const kWrapModes[] = {"repeat", "clamp_to_edge", "mirrored_repeat"};
 const char* const kFilterModes[] = {"nearest", "linear"};
+const char* const kBackgroundKinds[] = {"constant", "map", "sky"};
 
 // --- Base64 (images without a file are embedded as PNG data URIs) -----------------------
 
@@ -708,6 +710,69 @@ LightDesc read_light(Reader& rd, const json& o, const std::string& p) {
     return l;
 }
 
+/// "background" {kind, color, path, intensity, rotation_deg, turbidity, ground_albedo} and
+/// "sun" {enabled, elevation_deg, azimuth_deg, angular_diameter_deg, color, irradiance,
+/// from_sky} (docs/lights.md). A map's path is relative to the scene file.
+void read_background_and_sun(Reader& rd, const json& root, const fs::path& dir, SceneDesc& s) {
+    auto non_negative = [&](const json& o, const std::string& p, const char* key, float& v) {
+        float x = v;
+        rd.get(o, p, key, x);
+        if (x < 0.0f) rd.error(child(p, key), "must not be negative");
+        else v = x;
+    };
+    BackgroundDesc& b = s.background;
+    const json* bg = Reader::member(root, "background");
+    if (bg && rd.is_object(*bg, "/background")) {
+        const std::string p = "/background";
+        static const char* const bknown[] = {"kind", "color", "path", "intensity", "rotation_deg",
+                                             "turbidity", "ground_albedo"};
+        rd.check_keys(*bg, p, bknown);
+        int kind = static_cast<int>(b.kind);
+        rd.get_enum(*bg, p, "kind", kind, kBackgroundKinds);
+        b.kind = static_cast<BackgroundDesc::Kind>(kind);
+        if (b.kind != BackgroundDesc::Kind::Constant) b.color = Vec3(1.0f);  // tint
+        rd.get_vec(*bg, p, "color", b.color);
+        non_negative(*bg, p, "intensity", b.intensity);
+        rd.get(*bg, p, "rotation_deg", b.rotation_deg);
+        float t = b.turbidity;
+        rd.get(*bg, p, "turbidity", t);
+        if (!(t >= 1.0f && t <= 20.0f)) rd.warning(child(p, "turbidity"), "outside [1, 20]: clamped");
+        b.turbidity = std::clamp(t, 1.0f, 20.0f);
+        rd.get_vec(*bg, p, "ground_albedo", b.ground_albedo);
+        std::string path;
+        rd.get(*bg, p, "path", path);
+        if (b.kind == BackgroundDesc::Kind::Map) {
+            if (path.empty()) {
+                rd.warning(p, "kind \"map\" needs a \"path\": using a constant background");
+                b.kind = BackgroundDesc::Kind::Constant;
+            } else {
+                set_background_map(s, (dir / fs::path(path)).lexically_normal().string(), rd.diag(),
+                                   rd.at(child(p, "path")));
+            }
+        }
+    }
+    const json* sun = Reader::member(root, "sun");
+    if (sun && rd.is_object(*sun, "/sun")) {
+        const std::string p = "/sun";
+        static const char* const known[] = {"enabled", "elevation_deg", "azimuth_deg", "angular_diameter_deg",
+                                            "color", "irradiance", "from_sky"};
+        rd.check_keys(*sun, p, known);
+        SunDesc& u = s.sun;
+        u.enabled = true;
+        rd.get(*sun, p, "enabled", u.enabled);
+        rd.get(*sun, p, "elevation_deg", u.elevation_deg);
+        rd.get(*sun, p, "azimuth_deg", u.azimuth_deg);
+        non_negative(*sun, p, "angular_diameter_deg", u.angular_diameter_deg);
+        if (u.angular_diameter_deg > 180.0f) {
+            rd.warning(child(p, "angular_diameter_deg"), "more than 180 degrees: clamped");
+            u.angular_diameter_deg = 180.0f;
+        }
+        rd.get_vec(*sun, p, "color", u.color);
+        non_negative(*sun, p, "irradiance", u.irradiance);
+        rd.get(*sun, p, "from_sky", u.from_sky);
+    }
+}
+
 std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path& dir) {
     if (!root.is_object()) {
         rd.error("", std::string("expected a JSON object, found ") + root.type_name());
@@ -715,7 +780,7 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     }
     static const char* const known[] = {"ptcr", "name", "meshes", "materials", "textures",
                                         "images", "objects", "cameras", "lights", "background",
-                                        "settings"};
+                                        "sun", "settings"};
     const json* version = Reader::member(root, "ptcr");
     if (!version) {
         rd.error("", "not a PTCR scene file (no \"ptcr\": 1 version key)");
@@ -784,12 +849,7 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     for (size_t i : model_entries)
         if (auto m = import_model(rd, (*meshes)[i], child("/meshes", i), dir))
             merge_scene(s, std::move(*m));
-    const json* bg = Reader::member(root, "background");
-    if (bg && rd.is_object(*bg, "/background")) {
-        static const char* const bknown[] = {"color"};
-        rd.check_keys(*bg, "/background", bknown);
-        rd.get_vec(*bg, "/background", "color", s.background.color);
-    }
+    read_background_and_sun(rd, root, dir, s);
     const json* st = Reader::member(root, "settings");
     if (st && rd.is_object(*st, "/settings")) {
         static const char* const sknown[] = {"spp", "max_bounces", "width", "height"};
@@ -919,6 +979,42 @@ ojson write_image(const Image& img, const fs::path& dir, std::string& warnings) 
     return o;
 }
 
+/// The image that only the background map uses, when it is the last one (so that leaving it
+/// out of "images" shifts no texture's index), or -1.
+int background_only_image(const SceneDesc& s) {
+    const int bi = s.background.image;
+    if (s.background.kind != BackgroundDesc::Kind::Map || bi < 0 || bi + 1 != int(s.images.size())) return -1;
+    for (const TextureDesc& t : s.textures)
+        if (t.image == bi) return -1;
+    return bi;
+}
+
+void write_background_and_sun(ojson& root, const SceneDesc& s, const fs::path& dir) {
+    const BackgroundDesc& b = s.background;
+    ojson bg;
+    bg["kind"] = kBackgroundKinds[static_cast<int>(b.kind)];
+    bg["color"] = fvec(b.color);
+    if (b.kind == BackgroundDesc::Kind::Map) {
+        std::error_code ec;
+        fs::path abs = fs::absolute(fs::path(b.path), ec).lexically_normal();
+        fs::path rel = abs.lexically_relative(dir);
+        bg["path"] = (rel.empty() ? abs : rel).generic_string();
+    }
+    bg["intensity"] = fnum(b.intensity);
+    bg["rotation_deg"] = fnum(b.rotation_deg);
+    bg["turbidity"] = fnum(b.turbidity);
+    bg["ground_albedo"] = fvec(b.ground_albedo);
+    root["background"] = std::move(bg);
+    const SunDesc& u = s.sun;
+    root["sun"] = {{"enabled", u.enabled},
+                   {"elevation_deg", fnum(u.elevation_deg)},
+                   {"azimuth_deg", fnum(u.azimuth_deg)},
+                   {"angular_diameter_deg", fnum(u.angular_diameter_deg)},
+                   {"color", fvec(u.color)},
+                   {"irradiance", fnum(u.irradiance)},
+                   {"from_sky", u.from_sky}};
+}
+
 ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings) {
     ojson root;
     root["ptcr"] = kVersion;
@@ -927,7 +1023,7 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
                         {"max_bounces", s.settings.max_bounces},
                         {"width", s.settings.width},
                         {"height", s.settings.height}};
-    root["background"] = {{"color", fvec(s.background.color)}};
+    write_background_and_sun(root, s, dir);
     ojson& cams = root["cameras"] = ojson::array();
     for (const CameraDesc& c : s.cameras)
         cams.push_back({{"name", c.name},
@@ -976,7 +1072,9 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
                         {"checker_b", fvec(t.checker_b)},
                         {"checker_scale", fnum(t.checker_scale)}});
     ojson& imgs = root["images"] = ojson::array();
-    for (const Image& i : s.images) imgs.push_back(write_image(i, dir, warnings));
+    const int env_image = background_only_image(s);  // saved as background.path instead
+    for (size_t i = 0; i < s.images.size(); ++i)
+        if (int(i) != env_image) imgs.push_back(write_image(s.images[i], dir, warnings));
     ojson& meshes = root["meshes"] = ojson::array();
     for (const MeshDesc& m : s.meshes) meshes.push_back(write_mesh(m));
     return root;

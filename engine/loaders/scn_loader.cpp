@@ -878,43 +878,47 @@ void ScnParser::finish() {
     if (!sky_) {
         scene_.background.color = squared(ambient_);
     } else if (skybox_on_ && !skybox_.empty()) {
-        // Equirectangular map: its mean (squared, as the seed squared its samples) stands in.
+        // The seed looked its equirectangular skybox up at u = (atan2(z, -x) + pi) / 2pi,
+        // v = acos(y) / pi: our convention (docs/lights.md) mirrored in u and turned by 180
+        // degrees. Its 8-bit samples were squared; we decode them from sRGB (close to it).
         std::optional<std::string> p = find_texture(skybox_);
         ImageLoadResult img;
         if (p) img = load_image_file(*p);
-        if (img.image && !img.image->is_float() && img.image->channels >= 3) {
-            const Image& im = *img.image;
-            Vec3 sum(0.0f);
-            size_t n = static_cast<size_t>(im.width) * static_cast<size_t>(im.height);
-            const auto ch = static_cast<size_t>(im.channels);
-            for (size_t i = 0; i < n; ++i)
-                for (int c = 0; c < 3; ++c) {
-                    float x = static_cast<float>(im.u8[i * ch + static_cast<size_t>(c)]) / 255.0f;
-                    sum[c] += x * x;
-                }
-            scene_.background.color = n ? sum / static_cast<float>(n) : Vec3(0.0f);
-            diag_.warning(file, "skybox '" + skybox_ +
-                                    "': shown as a constant background of its mean "
-                                    "colour; environment maps arrive later");
+        if (img.image && img.image->width > 0 && img.image->channels > 0) {
+            Image& im = *img.image;
+            const auto ch = static_cast<size_t>(im.channels), w = static_cast<size_t>(im.width);
+            for (size_t y = 0; y < static_cast<size_t>(im.height); ++y)
+                for (size_t x = 0; x < w / 2; ++x)
+                    for (size_t c = 0; c < ch; ++c) {
+                        size_t i = (y * w + x) * ch + c, j = (y * w + (w - 1 - x)) * ch + c;
+                        if (im.is_float()) std::swap(im.f32[i], im.f32[j]);
+                        else std::swap(im.u8[i], im.u8[j]);
+                    }
+            im.name = *p + " (mirrored)";
+            scene_.background.kind = BackgroundDesc::Kind::Map;
+            scene_.background.color = Vec3(1.0f);
+            scene_.background.rotation_deg = 180.0f;
+            scene_.background.path = *p;
+            scene_.background.image = scene_.add_image(std::move(im));
         } else {
             diag_.warning(file,
                           "skybox '" + skybox_ + "' not found or unreadable: black background");
         }
     } else {
-        // The procedural sky without its sun, averaged over directions: mix(0.5·sky, 2·sky,
-        // 0.5(1+V·A)) has mean 1.25·sky since V·A averages 0 over the sphere.
+        // The procedural sky becomes the physically based sky and its sun, in the direction
+        // sun_pos gave (+Y rotated by its Euler angles). The seed's colour parameters belonged
+        // to its ad-hoc model and have no counterpart.
         Vec3d a = glm::normalize(transform_vector(seed_rotation(sun_rot_), {0, 1, 0}));
-        auto ay = static_cast<float>(a.y);
-        float ip = std::pow(std::max(0.0f, 1.0f - std::fabs(ay + 0.07f)), 2.0f);
-        float mp = 0.5f * (ay + 1.0f);
-        Vec3 sky =
-            (std::pow(mp, 4.0f) + 0.001f) * glm::mix(squared(sky_noon_), squared(sky_dawn_), ip);
-        scene_.background.color = 1.25f * sky;
-        diag_.warning(file,
-                      "the analytic sky and its sun arrive later: using a constant background (" +
-                          num_str(scene_.background.color.x) + ", " +
-                          num_str(scene_.background.color.y) + ", " +
-                          num_str(scene_.background.color.z) + ") approximating the sky colour");
+        scene_.background.kind = BackgroundDesc::Kind::Sky;
+        scene_.background.color = Vec3(1.0f);
+        scene_.sun.enabled = true;
+        scene_.sun.from_sky = true;
+        scene_.sun.elevation_deg = static_cast<float>(glm::degrees(std::asin(std::clamp(a.y, -1.0, 1.0))));
+        scene_.sun.azimuth_deg = static_cast<float>(glm::degrees(std::atan2(a.x, a.z)));
+        if (sky_noon_ != Vec3(0.6f, 0.7f, 1.0f) || sky_dawn_ != Vec3(0.5f, 0.05f, 0.1f) ||
+            sun_noon_ != Vec3(30, 25, 12) || sun_dawn_ != Vec3(18, 2, 0))
+            diag_.info(file, "sky_noon/sky_dawn/sun_noon/sun_dawn are not used: the sky is the "
+                             "physically based daylight model (docs/lights.md)");
     }
     if (fog_) {
         diag_.warning(file, "fog is not rendered yet: en_fog=1, fog_dens=" + num_str(fog_dens_) +
