@@ -11,7 +11,7 @@ constexpr double kHR = 8000.0, kHM = 1200.0;  // scale heights
 const Vec3 kBetaR(5.802e-6f, 13.558e-6f, 33.1e-6f);   // Rayleigh scattering at 680/550/440 nm
 const Vec3 kBetaO(0.650e-6f, 1.881e-6f, 0.085e-6f);   // ozone absorption (tent 10..40 km)
 constexpr float kMieG = 0.76f, kMieAlbedo = 0.9f;
-constexpr int kLutMu = 256, kLutR = 64, kViewSteps = 40;
+constexpr int kLutMu = 256, kLutR = 64, kViewSteps = 40, kMsMu = 32, kMsR = 32;
 const double kH = std::sqrt(kRa * kRa - kR * kR);
 
 struct Density { double r, m, o; };
@@ -29,7 +29,7 @@ float mie_phase(float nu) {  // Cornette-Shanks
 }
 }  // namespace
 
-SkyModel::SkyModel(float turbidity) {
+SkyModel::SkyModel(float turbidity, Vec3 ground_albedo) {
     const float t = std::clamp(std::isfinite(turbidity) ? turbidity : 3.0f, 1.0f, 20.0f);
     const double beta = std::max(0.0, 0.04608 * double(t) - 0.04586);
     const double lambda[3] = {0.680, 0.550, 0.440};
@@ -49,6 +49,68 @@ SkyModel::SkyModel(float turbidity) {
             mu = std::clamp(mu, -1.0, 1.0);
             lut_[size_t(j) * kLutMu + size_t(i)] = glm::exp(-optical_depth_to_top(r, mu, 64));
         }
+    bake_multiple_scattering(ground_albedo);
+}
+
+// Hillaire 2020, section 5.5: at each (height, sun cosine), light scattered twice with an
+// isotropic phase (L2) and the fraction f_ms re-scattered; Psi = L2 / (1 - f_ms) sums all
+// orders >= 2. Per unit solar irradiance at the top of the atmosphere.
+void SkyModel::bake_multiple_scattering(Vec3 ground_albedo) {
+    ms_.assign(size_t(kMsMu) * kMsR, Vec3(0.0f));
+    const int kDirs = 64, kSteps = 20;
+    const float pu = 1.0f / (4.0f * kPi);
+    for (int j = 0; j < kMsR; ++j)
+        for (int i = 0; i < kMsMu; ++i) {
+            const double r = kR + 1.0 + (kRa - kR - 2.0) * (double(j) / (kMsR - 1));
+            const double mu_s = -1.0 + 2.0 * double(i) / (kMsMu - 1);
+            const Vec3 sun(float(std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s))), float(mu_s), 0.0f);
+            Vec3 l2(0.0f), fms(0.0f);
+            for (int k = 0; k < kDirs; ++k) {
+                // Fibonacci sphere directions (uniform, deterministic).
+                const double z = 1.0 - (2.0 * k + 1.0) / kDirs, phi = k * 2.399963229728653;
+                const double sr = std::sqrt(std::max(0.0, 1.0 - z * z));
+                const Vec3 w(float(sr * std::cos(phi)), float(z), float(sr * std::sin(phi)));
+                const double mu = double(w.y);
+                const bool ground = hits_ground(r, mu);
+                const double len = ground ? -r * mu - std::sqrt(std::max(0.0, r * r * (mu * mu - 1.0) + kR * kR))
+                                          : dist_to_top(r, mu);
+                const double dt = len / kSteps;
+                Vec3 depth(0.0f), tr(1.0f);
+                for (int n = 0; n < kSteps; ++n) {
+                    const double t = (n + 0.5) * dt;
+                    const double rp = std::sqrt(r * r + t * t + 2.0 * r * mu * t);
+                    const Density de = density(rp - kR);
+                    const Vec3 ext = kBetaR * float(de.r) + beta_mie_ext_ * float(de.m) + kBetaO * float(de.o);
+                    const Vec3 sca = kBetaR * float(de.r) + beta_mie_sca_ * float(de.m);
+                    tr = glm::exp(-(depth + ext * float(0.5 * dt)));
+                    depth += ext * float(dt);
+                    const Vec3 pos(float(double(w.x) * t), float(r + double(w.y) * t), float(double(w.z) * t));
+                    const double mus_p = double(glm::dot(pos, sun)) / rp;
+                    const Vec3 ts = transmittance_to_top(rp, std::clamp(mus_p, -1.0, 1.0));
+                    l2 += tr * sca * ts * (pu * float(dt));
+                    fms += tr * sca * float(dt);
+                }
+                if (ground) {  // the lit ground, Lambertian
+                    const Vec3 tg = glm::exp(-depth);
+                    const Vec3 pg(float(double(w.x) * len), float(r + double(w.y) * len), float(double(w.z) * len));
+                    const double mus_g = double(glm::dot(pg, sun)) / kR;
+                    l2 += tg * transmittance_to_top(kR, mus_g) * float(std::max(0.0, mus_g)) * ground_albedo * kInvPi;
+                }
+            }
+            const float dw = 4.0f * kPi / kDirs;
+            l2 *= dw * pu;  // integrated over directions with the isotropic phase
+            fms *= dw * pu;
+            ms_[size_t(j) * kMsMu + size_t(i)] = l2 / glm::max(Vec3(1.0f) - fms, Vec3(1e-3f));
+        }
+}
+
+Vec3 SkyModel::multiple_scattering(double r, double mu_s) const {
+    double fx = std::clamp((mu_s + 1.0) / 2.0, 0.0, 1.0) * (kMsMu - 1);
+    double fy = std::clamp((r - kR - 1.0) / (kRa - kR - 2.0), 0.0, 1.0) * (kMsR - 1);
+    int x0 = std::min(int(fx), kMsMu - 2), y0 = std::min(int(fy), kMsR - 2);
+    float tx = float(fx - x0), ty = float(fy - y0);
+    auto at = [&](int x, int y) { return ms_[size_t(y) * kMsMu + size_t(x)]; };
+    return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x0 + 1, y0)) + ty * ((1 - tx) * at(x0, y0 + 1) + tx * at(x0 + 1, y0 + 1));
 }
 
 Vec3 SkyModel::optical_depth_to_top(double r, double mu, int steps) const {
@@ -85,7 +147,7 @@ Vec3 SkyModel::radiance(const Vec3& view, const Vec3& sun) const {
     const double r0 = kR + 1.0, mu = std::max(double(view.y), 0.0);
     const double len = dist_to_top(r0, mu);
     const float nu = glm::dot(view, sun);
-    Vec3 sum_r(0.0f), sum_m(0.0f);
+    Vec3 sum_r(0.0f), sum_m(0.0f), sum_ms(0.0f);
     double depth_r = 0, depth_m = 0, depth_o = 0, prev_t = 0;
     Density prev = density(r0 - kR);
     for (int k = 1; k <= kViewSteps; ++k) {
@@ -105,10 +167,11 @@ Vec3 SkyModel::radiance(const Vec3& view, const Vec3& sun) const {
         Vec3 w = tv * ts * float(dt);
         sum_r += w * float(de.r);
         sum_m += w * float(de.m);
+        sum_ms += tv * multiple_scattering(rp, mu_s) * (kBetaR * float(de.r) + beta_mie_sca_ * float(de.m)) * float(dt);
         prev = de;
         prev_t = t;
     }
-    return sum_r * kBetaR * rayleigh_phase(nu) + sum_m * beta_mie_sca_ * mie_phase(nu);
+    return sum_r * kBetaR * rayleigh_phase(nu) + sum_m * beta_mie_sca_ * mie_phase(nu) + sum_ms;
 }
 
 Vec3 sky_sun_irradiance(const BackgroundDesc& bg, const SunDesc& sun) {
@@ -117,7 +180,9 @@ Vec3 sky_sun_irradiance(const BackgroundDesc& bg, const SunDesc& sun) {
 }
 
 EnvironmentMap bake_sky(const BackgroundDesc& bg, const SunDesc& sun, int width, int height) {
-    SkyModel model(bg.turbidity);
+    Vec3 albedo = glm::clamp(bg.ground_albedo, Vec3(0.0f), Vec3(1.0f));
+    if (!is_finite(albedo)) albedo = Vec3(0.3f);
+    SkyModel model(bg.turbidity, albedo);
     const Vec3 sd = sun_direction(sun);
     const float e0 = std::isfinite(sun.irradiance) ? std::max(0.0f, sun.irradiance) : 0.0f;
     // The table is in the sky's own frame; rotation_deg turns it (and so the sun used here is
@@ -143,8 +208,6 @@ EnvironmentMap bake_sky(const BackgroundDesc& bg, const SunDesc& sun, int width,
     }
     Vec3 e_ground = model.sun_transmittance(sun_local) * e0 * std::max(0.0f, sun_local.y) +
                     Vec3(float(e_sky[0]), float(e_sky[1]), float(e_sky[2]));
-    Vec3 albedo = glm::clamp(bg.ground_albedo, Vec3(0.0f), Vec3(1.0f));
-    if (!is_finite(albedo)) albedo = Vec3(0.3f);
     const Vec3 ground = albedo * e_ground * kInvPi;
     for (int y = horizon; y < height; ++y)
         for (int x = 0; x < width; ++x) t[size_t(y) * size_t(width) + size_t(x)] = ground;
