@@ -148,3 +148,15 @@ float EnvironmentMap::pdf(const Vec3& w) const {
 }
 
 }  // namespace ptcr
+
+namespace ptcr {
+
+Vec3 EnvironmentMap::eval_pdf(const Vec3& w, float* pdf) const {
+    const Vec3 d = to_local(w);
+    const Vec2 uv = dir_to_uv(d);
+    const float st = std::sqrt(std::fmax(0.0f, d.x * d.x + d.z * d.z));
+    *pdf = (dist_.empty() || !(st > 0.0f)) ? 0.0f : dist_.pdf(uv) / (2.0f * kPi * kPi * st);
+    return lookup(uv) * scale_;
+}
+
+}  // namespace ptcr

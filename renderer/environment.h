@@ -44,6 +44,8 @@ public:
     std::optional<EnvironmentSample> sample(Vec2 u) const;
     /// Solid-angle density of sample() for world direction `w` (unit length).
     float pdf(const Vec3& w) const;
+    /// eval() and pdf() of a unit direction together (one table coordinate computation).
+    Vec3 eval_pdf(const Vec3& w, float* pdf) const;
     /// Integral of luminance over the sphere of directions (for light selection).
     double luminance_integral() const { return lum_integral_; }
     /// Radiance integrated over directions, per channel (mean times 4 pi).

@@ -199,9 +199,10 @@ Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, b
     const Vec3 w = d / len;
     const LightSampler& ls = scene.light_sampler();
     if (lt.env) {
-        Vec3 le = lt.env->eval(w);
+        float pdf = 0.0f;
+        Vec3 le = lt.env->eval_pdf(w, &pdf);
         if (mis && lt.env_light >= 0 && le != Vec3(0.0f))
-            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.env_light)) * lt.env->pdf(w));
+            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.env_light)) * pdf);
         L += le;
     }
     if (lt.sun && !lt.sun->delta()) {

@@ -59,6 +59,12 @@ ptcr_cli_test(bad_output_ext 2 "unknown output format" render builtin:cornell -o
 ptcr_cli_test(unknown_option 2 "--frobnicate" render builtin:cornell --frobnicate)
 ptcr_cli_test(unknown_command 2 "frobnicate" frobnicate)
 ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin:cornell --spp 1 --width 8 -q -o /nonexistent-dir/x.png)
+# Lights (docs/lights.md): a missing map warns and renders; bad values are usage errors.
+ptcr_cli_test(env_missing 0 "environment map '.*no-such-map.hdr'.*constant background" render builtin:furnace --env no-such-map.hdr --spp 1 --width 8 -o ${CMAKE_CURRENT_BINARY_DIR}/env_missing.png)
+ptcr_cli_test(sky_render 0 "wrote .*sky.png" render builtin:furnace --sky --sun-elevation 20 --turbidity 4 --spp 1 --width 8 -o ${CMAKE_CURRENT_BINARY_DIR}/sky.png)
+ptcr_cli_test(bad_turbidity 2 "--turbidity must be" render builtin:furnace --turbidity 50)
+ptcr_cli_test(bad_sun_elevation 2 "--sun-elevation must be" render builtin:furnace --sun-elevation nan)
+ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")

@@ -102,7 +102,8 @@ int run_info(const InfoOptions& opt) {
     for (const MaterialDesc& m : desc->materials)
         std::printf("  '%s'  base (%g, %g, %g)%s\n", m.name.c_str(), double(m.base_color.x), double(m.base_color.y),
                     double(m.base_color.z), max_component(m.emission) > 0 ? "  emissive" : "");
-    std::printf("background (%g, %g, %g)\n", double(bg.x), double(bg.y), double(bg.z));
+    if (lt.env) std::printf("background %s\n", kBg[static_cast<int>(lt.background_kind)]);
+    else std::printf("background (%g, %g, %g)\n", double(bg.x), double(bg.y), double(bg.z));
     std::string e;
     for (const auto& n : effects) e += (e.empty() ? "" : ", ") + n;
     std::printf("effects    %s\n", e.empty() ? "(none)" : e.c_str());
