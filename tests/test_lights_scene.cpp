@@ -5,10 +5,12 @@
 #include <stb_image_write.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "engine/loaders/native_scene.h"
+#include "engine/loaders/scn_loader.h"
 #include "engine/scene_loader.h"
 #include "renderer/render_scene.h"
 
@@ -153,4 +155,55 @@ TEST_CASE("Punctual lights bake without the old 'not rendered' warning", "[light
     CHECK(rs->lighting().punctual.size() == 1);
     CHECK(has_warning(d, "degenerate"));
     CHECK_FALSE(has_warning(d, "not rendered"));
+}
+
+TEST_CASE("PTCR 2.0 skybox: the map shows each texel where the old program did", "[lights][scn]") {
+    Dir dir;
+    const int W = 8, H = 4;
+    std::vector<uint8_t> px;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) px.insert(px.end(), {uint8_t(30 * x + 10), uint8_t(60 * y + 20), uint8_t(x * y * 7)});
+    std::string png = (dir.path / "sky.png").string();
+    REQUIRE(stbi_write_png(png.c_str(), W, H, 3, px.data(), W * 3));
+    std::string scn = dir.write("s.scn",
+        "*Objects\nsphere P=0,0,0,1 A=0,0,0 mat=0 bvh=1 lig=0 fog=0 {0,0,0,1}\n"
+        "*Materials\nalbedo type=0 rgb=0,0.5,0.5,0.5,1,1 mer=0,0,0,1,1 nor=0,0.5,0.5,1,1 scl=1 ir=1 tint=0,0,0,0 alpha=0 check=0\n"
+        "*Params\nen_sky=1\nskybox=sky.png\nen_fog=0\n");
+    LoadResult r = load_scene(scn);
+    REQUIRE(r.scene);
+    REQUIRE(r.scene->background.kind == BackgroundDesc::Kind::Map);
+    Diagnostics d;
+    auto rs = RenderScene::bake(*r.scene, {}, d);
+    REQUIRE(rs->lighting().env);
+    auto lin = [](uint8_t c) {
+        float v = float(c) / 255.0f;
+        return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    };
+    // The seed: u = (atan2(z, -x) + pi) / 2pi, v = acos(y) / pi. At each texel centre:
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double u = (x + 0.5) / W, v = (y + 0.5) / H;
+            double a = 2 * M_PI * u - M_PI, th = M_PI * v;
+            Vec3 dirn(float(-std::sin(th) * std::cos(a)), float(std::cos(th)), float(std::sin(th) * std::sin(a)));
+            Vec3 got = rs->lighting().env->eval(dirn);
+            const uint8_t* p = &px[size_t((y * W + x) * 3)];
+            INFO("texel " << x << "," << y);
+            CHECK(got.x == Approx(lin(p[0])).margin(1e-4));
+            CHECK(got.y == Approx(lin(p[1])).margin(1e-4));
+            CHECK(got.z == Approx(lin(p[2])).margin(1e-4));
+        }
+}
+
+TEST_CASE("PTCR 2.0 procedural sky: the sun follows sun_pos", "[lights][scn]") {
+    Dir dir;
+    // sun_pos rotates +Y; roll by 60 degrees (A.x) about the seed's axis tilts it off the zenith.
+    std::string scn = dir.write("s.scn",
+        "*Objects\nsphere P=0,0,0,1 A=0,0,0 mat=0 bvh=1 lig=0 fog=0 {0,0,0,1}\n"
+        "*Materials\nalbedo type=0 rgb=0,0.5,0.5,0.5,1,1 mer=0,0,0,1,1 nor=0,0.5,0.5,1,1 scl=1 ir=1 tint=0,0,0,0 alpha=0 check=0\n"
+        "*Params\nen_sky=1\nsun_pos=1.0471976,0,0\nen_fog=0\n");
+    LoadResult r = load_scene(scn);
+    REQUIRE(r.scene);
+    CHECK(r.scene->background.kind == BackgroundDesc::Kind::Sky);
+    CHECK(r.scene->sun.enabled);
+    CHECK(r.scene->sun.elevation_deg == Approx(30.0f).margin(0.01));
 }
