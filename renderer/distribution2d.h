@@ -42,7 +42,11 @@ public:
 
 private:
     int width_ = 0, height_ = 0;
-    std::vector<PiecewiseConstant1D> rows_;
+    // Rows stored flat (one allocation): heights, normalized CDFs (width + 1 per row) and
+    // row integrals.
+    std::vector<float> func_;
+    std::vector<double> cdf_;
+    std::vector<double> row_integral_;
     PiecewiseConstant1D marginal_;
 };
 

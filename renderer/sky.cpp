@@ -29,7 +29,7 @@ float mie_phase(float nu) {  // Cornette-Shanks
 }
 }  // namespace
 
-SkyModel::SkyModel(float turbidity, Vec3 ground_albedo) {
+SkyModel::SkyModel(float turbidity, Vec3 ground_albedo, bool multiple_scattering) {
     const float t = std::clamp(std::isfinite(turbidity) ? turbidity : 3.0f, 1.0f, 20.0f);
     const double beta = std::max(0.0, 0.04608 * double(t) - 0.04586);
     const double lambda[3] = {0.680, 0.550, 0.440};
@@ -49,7 +49,8 @@ SkyModel::SkyModel(float turbidity, Vec3 ground_albedo) {
             mu = std::clamp(mu, -1.0, 1.0);
             lut_[size_t(j) * kLutMu + size_t(i)] = glm::exp(-optical_depth_to_top(r, mu, 64));
         }
-    bake_multiple_scattering(ground_albedo);
+    if (multiple_scattering) bake_multiple_scattering(ground_albedo);
+    else ms_.assign(size_t(kMsMu) * kMsR, Vec3(0.0f));
 }
 
 // Hillaire 2020, section 5.5: at each (height, sun cosine), light scattered twice with an
@@ -175,7 +176,7 @@ Vec3 SkyModel::radiance(const Vec3& view, const Vec3& sun) const {
 }
 
 Vec3 sky_sun_irradiance(const BackgroundDesc& bg, const SunDesc& sun) {
-    SkyModel model(bg.turbidity);
+    SkyModel model(bg.turbidity, Vec3(0.3f), false);
     return model.sun_transmittance(sun_direction(sun)) * sun.color * std::max(0.0f, sun.irradiance);
 }
 

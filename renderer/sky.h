@@ -18,7 +18,9 @@ namespace ptcr {
 
 class SkyModel {
 public:
-    explicit SkyModel(float turbidity, Vec3 ground_albedo = Vec3(0.3f));
+    /// `multiple_scattering` false skips baking the multiple-scattering table (enough for
+    /// sun_transmittance).
+    explicit SkyModel(float turbidity, Vec3 ground_albedo = Vec3(0.3f), bool multiple_scattering = true);
     /// Transmittance from the ground to space along unit direction `d` (0 below the horizon).
     Vec3 sun_transmittance(const Vec3& d) const;
     /// Sky radiance along unit view direction `view` (upper hemisphere) for the sun in unit
