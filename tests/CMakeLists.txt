@@ -26,6 +26,12 @@ foreach(suite texture gltf obj scn native)
   catch_discover_tests(ptcr_${suite}_tests PROPERTIES LABELS "unit")
 endforeach()
 
+# Lights, environment maps and the sky (docs/lights.md).
+add_executable(ptcr_lights_tests main.cpp test_lights_sampling.cpp test_lights_render.cpp test_lights_scene.cpp)
+target_link_libraries(ptcr_lights_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
+target_compile_definitions(ptcr_lights_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ptcr_lights_tests PROPERTIES LABELS "unit")
+
 # Command-line contract: exit codes and messages of the real binary.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(ptcr_bin $<TARGET_FILE:ptcr>)
@@ -59,6 +65,12 @@ ptcr_cli_test(gltf_scene_missing 1 "scene 7 does not exist" info --scene 7 ${CMA
 ptcr_cli_test(gltf_scene_negative 2 "--scene" render --scene -1 builtin:cornell)
 ptcr_cli_test(bad_sampler 2 "--sampler" render builtin:cornell --sampler halton)
 ptcr_cli_test(unwritable_output 1 "error: /nonexistent-dir/x.png" render builtin:cornell --spp 1 --width 8 -q -o /nonexistent-dir/x.png)
+# Lights (docs/lights.md): a missing map warns and renders; bad values are usage errors.
+ptcr_cli_test(env_missing 0 "environment map '.*no-such-map.hdr'.*constant background" render builtin:furnace --env no-such-map.hdr --spp 1 --width 8 -o ${CMAKE_CURRENT_BINARY_DIR}/env_missing.png)
+ptcr_cli_test(sky_render 0 "wrote .*sky.png" render builtin:furnace --sky --sun-elevation 20 --turbidity 4 --spp 1 --width 8 -o ${CMAKE_CURRENT_BINARY_DIR}/sky.png)
+ptcr_cli_test(bad_turbidity 2 "--turbidity must be" render builtin:furnace --turbidity 50)
+ptcr_cli_test(bad_sun_elevation 2 "--sun-elevation must be" render builtin:furnace --sun-elevation nan)
+ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
