@@ -4,6 +4,7 @@ add_library(ptcr_engine STATIC
   scene_desc.cpp
   mesh_shapes.cpp
   builtin_scenes.cpp
+  builtin_media_scenes.cpp
   scene_loader.cpp
   image.cpp
   loaders/gltf_loader.cpp

@@ -12,6 +12,8 @@ const std::vector<BuiltinSceneInfo>& builtin_scenes() {
         {"furnace", "white furnace: a diffuse sphere of albedo 1 under a uniform environment of 1"},
         {"furnace-half", "a diffuse sphere of albedo 0.5 under a uniform environment of 1"},
         {"materials", "material chart: rows of metal, plastic, glass, coated and sheen spheres by roughness"},
+        {"fog-shafts", "light shafts: an area light shining through slits in a slab into thin fog"},
+        {"murky-glass", "scattering interiors: murky water, milky and clear glass on a floor"},
     };
     return kScenes;
 }
@@ -21,6 +23,8 @@ std::optional<SceneDesc> make_builtin_scene(const std::string& name) {
     if (name == "furnace") return make_furnace_scene(1.0f);
     if (name == "furnace-half") return make_furnace_scene(0.5f);
     if (name == "materials") return make_material_chart();
+    if (name == "fog-shafts") return make_fog_shafts_scene();
+    if (name == "murky-glass") return make_murky_glass_scene();
     return std::nullopt;
 }
 

@@ -22,6 +22,10 @@ std::optional<SceneDesc> make_builtin_scene(const std::string& name);
 SceneDesc make_cornell_box();
 /// A chart of the material model: metal, plastic, glass, clearcoat and sheen by roughness.
 SceneDesc make_material_chart();
+/// Global fog lit by an area light through slits in a slab (engine/builtin_media_scenes.cpp).
+SceneDesc make_fog_shafts_scene();
+/// Closed transmissive objects with scattering interiors (engine/builtin_media_scenes.cpp).
+SceneDesc make_murky_glass_scene();
 /// A diffuse sphere of the given albedo under a uniform white environment: a furnace.
 SceneDesc make_furnace_scene(float albedo);
 

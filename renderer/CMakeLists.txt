@@ -8,7 +8,9 @@ add_library(ptcr_renderer STATIC
   lights.cpp
   lobes.cpp
   material_eval.cpp
+  medium.cpp
   pbr_bsdf.cpp
+  phase.cpp
   render_scene.cpp
   render_session.cpp
   sampling.cpp

@@ -22,6 +22,7 @@ enum class Effect : uint32_t {
     Sheen = 1u << 11,
     Unlit = 1u << 12,
     PunctualLights = 1u << 13,
+    Media = 1u << 14,         ///< scattering media: fog or scattering interiors (renderer/medium.h)
 };
 
 class EffectSet {
@@ -45,6 +46,7 @@ inline std::vector<std::string> EffectSet::names() const {
         {Effect::Transmission, "transmission"},           {Effect::Volumes, "volumes"},
         {Effect::Specular, "specular"},                   {Effect::Sheen, "sheen"},
         {Effect::Unlit, "unlit"},                         {Effect::PunctualLights, "punctual_lights"},
+        {Effect::Media, "media"},
     };
     std::vector<std::string> out;
     for (const auto& [e, name] : kNames)

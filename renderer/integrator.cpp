@@ -2,12 +2,16 @@
 
 #include "renderer/lights.h"
 #include "renderer/material.h"
+#include "renderer/medium.h"
+#include "renderer/phase.h"
 #include "renderer/render_scene.h"
 
 namespace ptcr {
 
 namespace {
-constexpr uint32_t kDimsPerBounce = 8;
+// Sampler dimensions per path vertex: 0 light choice, 1-2 light point, 3 lobe choice, 4-5
+// direction, 6 Russian roulette, 7 alpha; with media also 8 channel and 9 free-flight distance.
+constexpr uint32_t kDimAlpha = 7, kDimMedium = 8;
 constexpr int kMaxPassThrough = 256;  // alpha-transparent surfaces crossed without a bounce
 
 // Visibility along a shadow segment over t in (0, t_max): 1 when clear, 0 when blocked, and
@@ -30,31 +34,103 @@ float shadow_transmittance(const RenderScene& scene, Ray ray, float t_max) {
     }
     return 0.0f;
 }
+
+// Next-event estimation from a scattering point `ref` inside `med` (travel direction `dir`):
+// one light sample, weighted against phase-function sampling by the power heuristic; the
+// shadow segment is attenuated by the medium's transmittance.
+Vec3 medium_direct(const RenderScene& scene, const SurfacePoint& ref, const Vec3& dir,
+                   const HomogeneousMedium& med, float u_choose, Vec2 u_light,
+                   TraceCounters& counters) {
+    auto ls = sample_light(scene, ref, u_choose, u_light);
+    if (!ls || ls->le == Vec3(0.0f)) return Vec3(0.0f);
+    const float ph = hg_phase(med.g, glm::dot(dir, ls->wi));
+    if (!(ph > 0.0f)) return Vec3(0.0f);
+    ++counters.rays;
+    const Ray shadow = spawn_ray_to(ref, ls->point);
+    const float vis = shadow_transmittance(scene, shadow, 1.0f);
+    if (!(vis > 0.0f)) return Vec3(0.0f);
+    const Vec3 tr = med.transmittance(glm::length(shadow.d));
+    const float w = power_heuristic(ls->pdf, ph);
+    return ls->le * tr * (ph * vis * w / ls->pdf);
+}
 }  // namespace
+
+PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings settings)
+    : scene_(scene), settings_(settings), media_(scene.has_media()) {}
 
 Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                         TraceCounters& counters) const {
+    return media_ ? li_impl<true>(camera_ray, sampler, counters)
+                  : li_impl<false>(camera_ray, sampler, counters);
+}
+
+template <bool kMedia>
+Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
+                             TraceCounters& counters) const {
+    constexpr uint32_t kDimsPerVertex = kMedia ? 10 : 8;
     Vec3 L(0.0f), beta(1.0f);
     Ray ray = camera_ray;
     bool specular_bounce = false;
-    float prev_bsdf_pdf = 0.0f;  // solid-angle pdf of the direction that produced `ray`
-    float eta_scale = 1.0f;      // radiance scaling by refraction, undone for Russian roulette
+    float prev_pdf = 0.0f;   // solid-angle pdf of the direction that produced `ray` (BSDF or phase)
+    float eta_scale = 1.0f;  // radiance scaling by refraction, undone for Russian roulette
     Vec3 prev_p(0.0f);
-    const Material* medium = nullptr;  // absorbing interior the path is in, if any
+    MediumStack media(scene_.fog_medium());  // the camera is outside closed objects
     const bool have_lights = !scene_.light_sampler().empty();
+    int depth = 0;  // scattering events so far: surface bounces and scatterings in media
     int pass_through = 0;
 
-    for (int depth = 0;; ++depth) {
-        sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth));
+    // Russian roulette once the path has some depth (on throughput without the eta scale,
+    // so paths inside glass are not killed for carrying compressed radiance). False: stop.
+    auto roulette = [&]() {
+        float m = max_component(beta * eta_scale);
+        if (depth >= 1 && m < 1.0f) {
+            float q = std::fmax(0.0f, 1.0f - m);
+            if (sampler.get1d() < q) return false;
+            beta /= 1.0f - q;
+        }
+        return max_component(beta) > 0.0f;
+    };
+
+    // Each path vertex (surface hit, scattering event or alpha pass-through) has its own
+    // block of sampler dimensions.
+    for (uint32_t vertex = 0;; ++vertex) {
+        const uint32_t dim0 = kFirstDimension + kDimsPerVertex * vertex;
+        sampler.set_dimension(dim0);
         ++counters.rays;
         auto si = scene_.intersect(ray);
-        if (medium) {
-            // Beer-Lambert over the segment inside the medium (ray.d is unit length here).
-            const MaterialDesc& md = medium->desc;
-            if (!si) break;
-            Vec3 sigma = -glm::log(glm::max(md.attenuation_color, Vec3(1e-6f))) / md.attenuation_distance;
-            beta *= glm::exp(-sigma * si->t * glm::length(ray.d));
+
+        if constexpr (kMedia) {
+            if (const int32_t mid = media.current(); mid >= 0) {
+                const HomogeneousMedium& med = scene_.medium(mid);
+                const float dlen = glm::length(ray.d);
+                const Vec3 dir = ray.d / dlen;
+                sampler.set_dimension(dim0 + kDimMedium);
+                const float u_channel = sampler.get1d();
+                const MediumSample ms = med.sample(si ? si->t * dlen : kInfinity, beta, u_channel, sampler.get1d());
+                beta *= ms.weight;
+                sampler.set_dimension(dim0);
+                if (ms.scattered) {
+                    if (depth >= settings_.max_bounces || !(max_component(beta) > 0.0f)) break;
+                    SurfacePoint ref;
+                    ref.p = ray.o + dir * ms.t;
+                    float u_choose = sampler.get1d();
+                    Vec2 u_light = sampler.get2d();
+                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, u_choose, u_light, counters);
+                    sampler.get1d();  // the lobe choice of a surface vertex: unused here
+                    // Phase sampling is exact, so the weight phase / pdf is 1.
+                    const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
+                    prev_pdf = hg_phase(med.g, glm::dot(dir, wi));
+                    specular_bounce = false;
+                    prev_p = ref.p;
+                    ray = Ray{ref.p, wi};
+                    if (!roulette()) break;
+                    ++depth;
+                    continue;
+                }
+                if (!(max_component(beta) > 0.0f)) break;
+            }
         }
+
         if (!si) {
             // Escaped: the constant environment is reached only by BSDF sampling (weight 1).
             L += beta * scene_.background();
@@ -66,14 +142,13 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         // Alpha: transparent surfaces are crossed without counting a bounce.
         if (mat.has_alpha && pass_through < kMaxPassThrough) {
             float a = scene_.eval_alpha(*si);
-            sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth) + 7);
+            sampler.set_dimension(dim0 + kDimAlpha);
             if (a < 1.0f && sampler.get1d() >= a) {
                 ray = spawn_ray(si->sp, ray.d);
                 ++pass_through;
-                --depth;
                 continue;
             }
-            sampler.set_dimension(kFirstDimension + kDimsPerBounce * static_cast<uint32_t>(depth));
+            sampler.set_dimension(dim0);
         }
         MaterialPoint mp = scene_.eval_material(*si);
         if (mp.unlit) {
@@ -81,8 +156,8 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
             break;
         }
 
-        // Emission found by BSDF sampling, weighted against light sampling when the emitter
-        // is a sampled light.
+        // Emission found by BSDF or phase sampling, weighted against light sampling when the
+        // emitter is a sampled light.
         if (mat.is_emissive()) {
             Vec3 le = emission_toward(mp.emission, mat.two_sided_emission, mat.desc.cosine_emission,
                                       si->sp.ng, wo);
@@ -90,7 +165,7 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                 L += beta * le;
             } else if (le != Vec3(0.0f)) {
                 float pl = light_pdf(scene_, static_cast<uint32_t>(si->info->light), prev_p, si->sp.p, si->sp.ng);
-                L += beta * le * power_heuristic(prev_bsdf_pdf, pl);
+                L += beta * le * power_heuristic(prev_pdf, pl);
             }
         }
         if (depth >= settings_.max_bounces) break;
@@ -106,11 +181,21 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
                 Vec3 f = bsdf.eval(wo, ls->wi);
                 if (f != Vec3(0.0f)) {
                     ++counters.rays;
-                    float tr = shadow_transmittance(scene_, spawn_ray_to(si->sp, ls->point), 1.0f);
+                    const Ray shadow = spawn_ray_to(si->sp, ls->point);
+                    float tr = shadow_transmittance(scene_, shadow, 1.0f);
                     if (tr > 0.0f) {
                         float pb = bsdf.pdf(wo, ls->wi);
                         float w = power_heuristic(ls->pdf, pb);
-                        L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
+                        Vec3 contrib = beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
+                        if constexpr (kMedia) {
+                            // The shadow ray crosses the medium on its side of the surface.
+                            int32_t sm = media.current();
+                            const float side = glm::dot(ls->wi, si->sp.ng);
+                            if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
+                                sm = media.after(si->info->material, mat.interior_medium, side < 0.0f);
+                            if (sm >= 0) contrib *= scene_.medium(sm).transmittance(glm::length(shadow.d));
+                        }
+                        L += contrib;
                     }
                 }
             }
@@ -122,27 +207,21 @@ Vec3 PathIntegrator::li(const Ray& camera_ray, IndependentSampler& sampler,
         if (!bs || bs->f == Vec3(0.0f) || !(bs->pdf > 0.0f)) break;
         beta *= bs->f * (bsdf.abs_cos(bs->wi) / bs->pdf);
         specular_bounce = bs->specular;
-        prev_bsdf_pdf = bs->specular ? 0.0f : bs->pdf;
+        prev_pdf = bs->specular ? 0.0f : bs->pdf;
         prev_p = si->sp.p;
         if (bs->transmission) {
             eta_scale *= bs->eta * bs->eta;
-            // Entering or leaving an absorbing interior (normals point outwards).
-            if (mat.is_volumetric() && std::isfinite(mat.desc.attenuation_distance))
-                medium = glm::dot(bs->wi, si->sp.ng) < 0 ? &mat : nullptr;
+            // Refracting into or out of a closed object (normals point outwards).
+            if constexpr (kMedia)
+                if (mat.is_volumetric())
+                    media.cross(si->info->material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
         }
         ray = spawn_ray(si->sp, bs->wi);
-
-        // Russian roulette once the path has some depth (on throughput without the eta scale,
-        // so paths inside glass are not killed for carrying compressed radiance).
-        float m = max_component(beta * eta_scale);
-        if (depth >= 1 && m < 1.0f) {
-            float q = std::fmax(0.0f, 1.0f - m);
-            if (sampler.get1d() < q) break;
-            beta /= 1.0f - q;
-        }
-        if (!(max_component(beta) > 0.0f)) break;
+        if (!roulette()) break;
+        ++depth;
     }
     return L;
 }
+
 
 }  // namespace ptcr

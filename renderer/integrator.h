@@ -41,8 +41,7 @@ struct TraceCounters {
 
 class PathIntegrator {
 public:
-    PathIntegrator(const RenderScene& scene, IntegratorSettings settings)
-        : scene_(scene), settings_(settings) {}
+    PathIntegrator(const RenderScene& scene, IntegratorSettings settings);
 
     /// Radiance along the camera ray. The sampler is positioned after the camera dimensions.
     Vec3 li(const Ray& camera_ray, IndependentSampler& sampler, TraceCounters& counters) const;
@@ -51,8 +50,14 @@ public:
     static constexpr uint32_t kFirstDimension = 4;
 
 private:
+    /// The path tracer; kMedia adds medium tracking, free flights and NEE from medium points.
+    /// Chosen once per integrator, so scenes without media pay nothing for them.
+    template <bool kMedia>
+    Vec3 li_impl(const Ray& camera_ray, IndependentSampler& sampler, TraceCounters& counters) const;
+
     const RenderScene& scene_;
     IntegratorSettings settings_;
+    bool media_ = false;  ///< the scene has participating media (fog, absorbing or scattering interiors)
 };
 
 }  // namespace ptcr

@@ -21,6 +21,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     // Materials: index 0 is the default grey; scene materials follow.
     s.materials_.push_back(Material{});
     for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_.size(), loc, diag, s.effects_));
+    s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
     if (!desc.lights.empty()) {
         s.effects_.add(Effect::PunctualLights);
         diag.warning(loc, std::to_string(desc.lights.size()) +

@@ -12,6 +12,7 @@
 #include "renderer/effects.h"
 #include "renderer/lights.h"
 #include "renderer/material.h"
+#include "renderer/medium.h"
 #include "renderer/sphere.h"
 #include "renderer/texture.h"
 
@@ -78,6 +79,12 @@ public:
     const std::vector<Light>& lights() const { return lights_; }
     const LightSampler& light_sampler() const { return light_sampler_; }
     const Vec3& background() const { return background_; }
+    /// Participating media (fog and interiors); Material::interior_medium indexes them.
+    const HomogeneousMedium& medium(int32_t id) const { return media_.media[static_cast<size_t>(id)]; }
+    /// The medium outside closed objects (global fog), or -1 for vacuum.
+    int32_t fog_medium() const { return media_.fog; }
+    /// True when some ray segment may travel through a medium (the integrator tracks media).
+    bool has_media() const { return !media_.media.empty(); }
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
     const Bvh& bvh() const { return bvh_; }
@@ -110,6 +117,7 @@ private:
     std::vector<Material> materials_;
     std::vector<Light> lights_;
     LightSampler light_sampler_;
+    MediaSet media_;
     Bvh bvh_;
     bool use_bvh_ = true;
     Vec3 background_{0.0f};

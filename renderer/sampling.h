@@ -72,6 +72,10 @@ inline Vec2 sample_uniform_triangle(Vec2 u) {
 inline float power_heuristic(float pdf_a, float pdf_b) {
     if (std::isinf(pdf_a)) return 1.0f;
     float a = pdf_a * pdf_a, b = pdf_b * pdf_b;
+    if (std::isinf(a + b)) {  // huge pdfs (a tiny light seen from far away): the ratio form
+        float r = pdf_b / pdf_a;
+        return 1.0f / (1.0f + r * r);
+    }
     return (a + b) > 0.0f ? a / (a + b) : 0.0f;
 }
 

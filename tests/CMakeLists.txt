@@ -12,6 +12,7 @@ add_executable(ptcr_tests
   test_image_io.cpp
   test_scene.cpp
   test_bsdf.cpp
+  test_media.cpp
 )
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")

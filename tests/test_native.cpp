@@ -113,6 +113,8 @@ void check_material(const MaterialDesc& a, const MaterialDesc& b) {
     check_slot(a.thickness_texture, b.thickness_texture);
     CHECK(a.attenuation_distance == b.attenuation_distance);
     CHECK(a.attenuation_color == b.attenuation_color);
+    CHECK(a.interior_scattering == b.interior_scattering);
+    CHECK(a.interior_g == b.interior_g);
     CHECK(a.clearcoat == b.clearcoat);
     check_slot(a.clearcoat_texture, b.clearcoat_texture);
     CHECK(a.clearcoat_roughness == b.clearcoat_roughness);
@@ -201,6 +203,10 @@ void check_scene(const SceneDesc& a, const SceneDesc& b, bool compare_image_name
         CHECK(x.transform == y.transform);
     }
     CHECK(a.background.color == b.background.color);
+    CHECK(a.fog.enabled == b.fog.enabled);
+    CHECK(a.fog.medium.sigma_a == b.fog.medium.sigma_a);
+    CHECK(a.fog.medium.sigma_s == b.fog.medium.sigma_s);
+    CHECK(a.fog.medium.g == b.fog.medium.g);
     CHECK(a.settings.spp == b.settings.spp);
     CHECK(a.settings.max_bounces == b.settings.max_bounces);
     CHECK(a.settings.width == b.settings.width);
@@ -296,6 +302,8 @@ SceneDesc make_everything_scene(const TempDir& dir) {
     m.thickness_texture = slot(0, 0.9f);
     m.attenuation_distance = 2.75f;
     m.attenuation_color = Vec3(0.2f, 0.4f, 0.6f);
+    m.interior_scattering = Vec3(0.5f, 1.25f, 3.0f);
+    m.interior_g = -0.35f;
     m.clearcoat = 0.8f;
     m.clearcoat_texture = slot(1, 1.0f);
     m.clearcoat_roughness = 0.12f;
@@ -372,6 +380,10 @@ SceneDesc make_everything_scene(const TempDir& dir) {
     s.lights.push_back(point);
 
     s.background.color = Vec3(0.01f, 0.02f, 0.03f);
+    s.fog.enabled = true;
+    s.fog.medium.sigma_a = Vec3(0.01f, 0.0f, 0.3f);
+    s.fog.medium.sigma_s = Vec3(0.1f, 0.2f, 0.7f);
+    s.fog.medium.g = 0.85f;
     s.settings.spp = 256;
     s.settings.max_bounces = 5;
     s.settings.width = 320;
@@ -500,6 +512,50 @@ TEST_CASE("native: wrong types and bad values are errors on their line", "[nativ
     r = load_text(dir, "{\"ptcr\": 2}");
     REQUIRE_FALSE(r.scene);
     CHECK(find_diag(r, Severity::Error, "unsupported format version"));
+}
+
+TEST_CASE("native: the media built-ins (fog, scattering interiors) round-trip exactly", "[native]") {
+    TempDir dir;
+    SceneDesc fog = make_fog_shafts_scene(), murky = make_murky_glass_scene();
+    check_scene(round_trip(fog, dir, "fog.ptcr.json"), fog);
+    check_scene(round_trip(murky, dir, "murky.ptcr.json"), murky);
+}
+
+TEST_CASE("native: bad fog and interior media are errors on their line", "[native]") {
+    TempDir dir;
+    LoadResult r = load_text(dir, R"({
+  "ptcr": 1,
+  "fog": {"enabled": true,
+          "sigma_a": [0.1, -0.2, 0],
+          "g": 1.0},
+  "materials": [
+    {"name": "water",
+     "interior_scattering": [1, 2, -3],
+     "interior_g": -1.5}
+  ]
+})");
+    INFO(dump(r));
+    REQUIRE_FALSE(r.scene);
+    const Diagnostic* d = find_diag(r, Severity::Error, "fog.sigma_a");
+    REQUIRE(d);
+    CHECK(d->loc.line == 4);
+    CHECK(d->message.find(">= 0") != std::string::npos);
+    d = find_diag(r, Severity::Error, "fog.g");
+    REQUIRE(d);
+    CHECK(d->loc.line == 5);
+    d = find_diag(r, Severity::Error, "materials[0].interior_scattering");
+    REQUIRE(d);
+    CHECK(d->loc.line == 9);
+    d = find_diag(r, Severity::Error, "materials[0].interior_g");
+    REQUIRE(d);
+    CHECK(d->loc.line == 10);
+    CHECK(d->message.find("(-1, 1)") != std::string::npos);
+    // A typo in the fog block warns; valid values load.
+    r = load_text(dir, R"({"ptcr": 1, "fog": {"enabled": true, "sigma_s": [0.5, 0.5, 0.5], "density": 2}})");
+    REQUIRE(r.scene);
+    CHECK(r.scene->fog.enabled);
+    CHECK(r.scene->fog.medium.sigma_s == Vec3(0.5f));
+    CHECK(find_diag(r, Severity::Warning, "unknown key 'density'"));
 }
 
 TEST_CASE("native: unknown keys warn with their line", "[native]") {

@@ -117,10 +117,12 @@ TEST_CASE("scn: the Cornell box preset loads with its objects, materials and cam
     CHECK(s.objects[7].shape == ShapeKind::Sphere);
     CHECK(near(centre(s.objects[7]), {0.28, 0.1, -0.2}));
     CHECK(radius(s.objects[7]) == Approx(0.1));
-    // Sky off -> black; fog reported; camera looks down -Z with the f-number converted.
+    // Sky off -> black; fog of mean free path 2 and albedo 1; camera looks down -Z with the
+    // f-number converted.
     CHECK(max_component(s.background.color) == 0.0f);
-    CHECK(find_diag(r, Severity::Warning, "fog is not rendered yet"));
-    CHECK(find_diag(r, Severity::Warning, "fog_dens=-2"));
+    CHECK(s.fog.enabled);
+    CHECK(s.fog.medium.sigma_s == Vec3(0.5f));
+    CHECK(s.fog.medium.sigma_a == Vec3(0.0f));
     const CameraDesc& c = s.cameras[0];
     CHECK(near(c.position, {0.2775, 0.2775, 1.0}));
     CHECK(near(c.target, {0.2775, 0.2775, -0.2}));
@@ -318,4 +320,27 @@ TEST_CASE("scn: the .msh reader round-trips and rejects broken files") {
     Diagnostics e;
     CHECK_FALSE(load_msh("/nonexistent-dir/nope.msh", e));
     CHECK(e.has_errors());
+}
+
+TEST_CASE("scn: fog maps to the global fog and fog=1 fills transparent interiors") {
+    LoadResult r = load_scn(kData + "fog.scn");
+    for (const Diagnostic& d : r.diagnostics.all()) UNSCOPED_INFO(format_diagnostic(d));
+    REQUIRE(r.scene);
+    const SceneDesc& s = *r.scene;
+    // Mean free path 4, albedo fog_col: sigma_s = albedo / 4, sigma_a = (1 - albedo) / 4.
+    REQUIRE(s.fog.enabled);
+    CHECK(s.fog.medium.sigma_s.x == Approx(0.125f));
+    CHECK(s.fog.medium.sigma_s.z == Approx(0.25f));
+    CHECK(s.fog.medium.sigma_a.x == Approx(0.125f));
+    CHECK(s.fog.medium.sigma_a.z == Approx(0.0f).margin(1e-7));
+    CHECK(s.fog.medium.g == 0.0f);
+    // The glass voxel gets a copy of its material with the fog inside; the other glass sphere
+    // (fog=0) keeps the clear material; fog=1 on the opaque sphere warns.
+    REQUIRE(s.objects.size() == 3);
+    const MaterialDesc& inside = s.materials.at(static_cast<size_t>(s.objects[0].material));
+    CHECK(inside.interior_scattering == s.fog.medium.sigma_s);
+    CHECK(-std::log(inside.attenuation_color.x) / inside.attenuation_distance == Approx(0.125f));
+    CHECK(s.objects[2].material == 1);
+    CHECK(max_component(s.materials[1].interior_scattering) == 0.0f);
+    CHECK(find_diag(r, Severity::Warning, "not transparent"));
 }

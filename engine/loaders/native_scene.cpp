@@ -53,6 +53,7 @@ const MatFloat kMatFloats[] = {
     {"clearcoat", &MaterialDesc::clearcoat},
     {"clearcoat_roughness", &MaterialDesc::clearcoat_roughness},
     {"sheen_roughness", &MaterialDesc::sheen_roughness},
+    {"interior_g", &MaterialDesc::interior_g},
 };
 const MatVec3 kMatVec3s[] = {
     {"base_color", &MaterialDesc::base_color},
@@ -61,6 +62,7 @@ const MatVec3 kMatVec3s[] = {
     {"specular_color", &MaterialDesc::specular_color},
     {"attenuation_color", &MaterialDesc::attenuation_color},
     {"sheen_color", &MaterialDesc::sheen_color},
+    {"interior_scattering", &MaterialDesc::interior_scattering},
 };
 const MatBool kMatBools[] = {
     {"two_sided_emission", &MaterialDesc::two_sided_emission},
@@ -429,6 +431,15 @@ const json* top_array(Reader& rd, const json& root, const char* key) {
     return v;
 }
 
+/// Medium coefficients must be >= 0 and the Henyey-Greenstein g inside (-1, 1).
+void check_medium(Reader& rd, const json& o, const std::string& p, const char* sigma_key,
+                  const Vec3& sigma, const char* g_key, float g) {
+    if (Reader::member(o, sigma_key) && !(std::fmin(sigma.x, std::fmin(sigma.y, sigma.z)) >= 0.0f))
+        rd.error(child(p, sigma_key), "medium coefficients must be >= 0 (per unit length)");
+    if (Reader::member(o, g_key) && !(std::fabs(g) < 1.0f))
+        rd.error(child(p, g_key), "the phase asymmetry g must be in (-1, 1)");
+}
+
 void read_slot(Reader& rd, const json& o, const std::string& p, const char* key, TextureSlot& s,
                size_t textures) {
     const json* v = Reader::member(o, key);
@@ -481,6 +492,7 @@ MaterialDesc read_material(Reader& rd, const json& o, const std::string& p, size
         else
             rd.get(o, p, "attenuation_distance", m.attenuation_distance);
     }
+    check_medium(rd, o, p, "interior_scattering", m.interior_scattering, "interior_g", m.interior_g);
     return m;
 }
 
@@ -715,7 +727,7 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     }
     static const char* const known[] = {"ptcr", "name", "meshes", "materials", "textures",
                                         "images", "objects", "cameras", "lights", "background",
-                                        "settings"};
+                                        "fog", "settings"};
     const json* version = Reader::member(root, "ptcr");
     if (!version) {
         rd.error("", "not a PTCR scene file (no \"ptcr\": 1 version key)");
@@ -789,6 +801,17 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
         static const char* const bknown[] = {"color"};
         rd.check_keys(*bg, "/background", bknown);
         rd.get_vec(*bg, "/background", "color", s.background.color);
+    }
+    const json* fog = Reader::member(root, "fog");
+    if (fog && rd.is_object(*fog, "/fog")) {
+        static const char* const fknown[] = {"enabled", "sigma_a", "sigma_s", "g"};
+        rd.check_keys(*fog, "/fog", fknown);
+        rd.get(*fog, "/fog", "enabled", s.fog.enabled);
+        rd.get_vec(*fog, "/fog", "sigma_a", s.fog.medium.sigma_a);
+        rd.get_vec(*fog, "/fog", "sigma_s", s.fog.medium.sigma_s);
+        rd.get(*fog, "/fog", "g", s.fog.medium.g);
+        check_medium(rd, *fog, "/fog", "sigma_a", s.fog.medium.sigma_a, "g", s.fog.medium.g);
+        check_medium(rd, *fog, "/fog", "sigma_s", s.fog.medium.sigma_s, "g", 0.0f);
     }
     const json* st = Reader::member(root, "settings");
     if (st && rd.is_object(*st, "/settings")) {
@@ -928,6 +951,10 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
                         {"width", s.settings.width},
                         {"height", s.settings.height}};
     root["background"] = {{"color", fvec(s.background.color)}};
+    root["fog"] = {{"enabled", s.fog.enabled},
+                   {"sigma_a", fvec(s.fog.medium.sigma_a)},
+                   {"sigma_s", fvec(s.fog.medium.sigma_s)},
+                   {"g", fnum(s.fog.medium.g)}};
     ojson& cams = root["cameras"] = ojson::array();
     for (const CameraDesc& c : s.cameras)
         cams.push_back({{"name", c.name},

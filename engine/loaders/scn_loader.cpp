@@ -156,6 +156,7 @@ struct PendingObject {
     ObjectDesc obj;
     int seed_material = 0;
     int line = 0;
+    bool fog = false;  ///< fog=1: the interior holds the global fog
 };
 
 class ScnParser {
@@ -300,8 +301,7 @@ void ScnParser::object_line(const std::string& line, const std::vector<std::stri
         } else if ((key == "bvh" || key == "lig") && parse_int(val, iv)) {
             // Acceleration and importance-sampling hints: every emitter is light-sampled here.
         } else if (key == "fog" && parse_int(val, iv)) {
-            if (iv != 0)
-                warning("fog=1 (fog inside the object) is not rendered yet; the interior is empty");
+            proto.fog = iv != 0;
         } else {
             error("unknown or malformed object field '" + tok + "'");
         }
@@ -833,6 +833,26 @@ void ScnParser::param_line(const std::string& line) {
 }
 
 void ScnParser::finish() {
+    // Fog (inventory §4): a homogeneous medium of mean free path |fog_dens| and single-
+    // scattering albedo fog_col, isotropic, outside objects and inside those with fog=1.
+    const FileLoc file{path_, 0};
+    if (fog_) {
+        const double mfp = std::fabs(fog_dens_);
+        if (!(mfp > 0.0) || !std::isfinite(mfp)) {
+            diag_.warning(file, "fog_dens=" + num_str(fog_dens_) + " is not a usable mean free path: fog off");
+        } else {
+            const auto sigma_t = static_cast<float>(1.0 / mfp);
+            const Vec3 albedo = glm::clamp(fog_col_, Vec3(0.0f), Vec3(1.0f));
+            if (albedo != fog_col_) warning("fog_col clamped to [0, 1] (it is an albedo)");
+            scene_.fog.enabled = true;
+            scene_.fog.medium.sigma_s = albedo * sigma_t;
+            scene_.fog.medium.sigma_a = (Vec3(1.0f) - albedo) * sigma_t;
+            scene_.fog.medium.g = 0.0f;
+            diag_.info(file, "fog: mean free path " + num_str(mfp) + ", albedo " + num_str(albedo.x) +
+                                 "," + num_str(albedo.y) + "," + num_str(albedo.z) + " (isotropic)");
+        }
+    }
+    std::map<int, MaterialId> foggy;  // seed material -> its copy with the fog inside
     const int nmat = static_cast<int>(scene_.materials.size());
     for (PendingObject& p : objects_) {
         int m = p.seed_material;
@@ -846,9 +866,29 @@ void ScnParser::finish() {
                           "mat=-1: PTCR 2.0 drew a magenta checker; using the default material");
         }
         p.obj.material = m;
+        if (p.fog && scene_.fog.enabled) {
+            const MaterialDesc* md = m >= 0 ? &scene_.materials[static_cast<size_t>(m)] : nullptr;
+            if (!md || !(md->transmission > 0.0f && md->thickness > 0.0f)) {
+                diag_.warning({path_, p.line}, "fog=1 on an object that is not transparent: "
+                                               "its interior is never reached, ignored");
+            } else if (auto it = foggy.find(m); it != foggy.end()) {
+                p.obj.material = it->second;
+            } else {
+                // The same fog fills the interior, on top of the glass's own absorption.
+                MaterialDesc f = *md;
+                f.name += " (fog inside)";
+                Vec3 sa = scene_.fog.medium.sigma_a;
+                if (std::isfinite(f.attenuation_distance) && f.attenuation_distance > 0.0f)
+                    sa += -glm::log(glm::max(f.attenuation_color, Vec3(1e-6f))) / f.attenuation_distance;
+                f.attenuation_distance = 1.0f;
+                f.attenuation_color = glm::exp(-sa);
+                f.interior_scattering = scene_.fog.medium.sigma_s;
+                f.interior_g = 0.0f;
+                p.obj.material = foggy[m] = scene_.add_material(std::move(f));
+            }
+        }
         scene_.add_object(std::move(p.obj));
     }
-    const FileLoc file{path_, 0};
 
     // Camera (inventory §5). "SS(xy) = (x·tfov·asp, −y·tfov, −1)": the camera looks down -Z,
     // +Y up, rotated by the Euler angles (A.x roll, A.y yaw, A.z pitch) and placed at cam_pos.
@@ -915,12 +955,6 @@ void ScnParser::finish() {
                           num_str(scene_.background.color.x) + ", " +
                           num_str(scene_.background.color.y) + ", " +
                           num_str(scene_.background.color.z) + ") approximating the sky colour");
-    }
-    if (fog_) {
-        diag_.warning(file, "fog is not rendered yet: en_fog=1, fog_dens=" + num_str(fog_dens_) +
-                                " (mean free path " + num_str(std::fabs(fog_dens_)) +
-                                "), fog_col=" + num_str(fog_col_.x) + "," + num_str(fog_col_.y) +
-                                "," + num_str(fog_col_.z) + " are ignored");
     }
     // "Hard cap = opt.bounces ... The loop runs bounces+1 surface interactions": bounces
     // scattering events, our max_bounces.
