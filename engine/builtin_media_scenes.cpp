@@ -20,7 +20,7 @@ SceneDesc make_fog_shafts_scene() {
     s.name = "fog-shafts";
     MaterialId grey = s.add_material(diffuse_material("grey", Vec3(0.6f)));
     MaterialId dark = s.add_material(diffuse_material("slats", Vec3(0.15f)));
-    MaterialId lamp = s.add_material(diffuse_material("lamp", Vec3(0.0f), Vec3(500.0f, 450.0f, 370.0f)));
+    MaterialId lamp = s.add_material(diffuse_material("lamp", Vec3(0.0f), Vec3(160.0f, 145.0f, 120.0f)));
     s.add_object(shape_object("floor", ShapeKind::Quad, grey, scale_matrix({6, 1, 6})));
     s.add_object(shape_object("back wall", ShapeKind::Quad, grey, compose_trs({0, 3, -3}, {90, 0, 0}, {6, 1, 3})));
     // A slab at height 3.2 with slits between seven slats; a small, bright lamp high above
@@ -55,7 +55,7 @@ SceneDesc make_murky_glass_scene() {
     water.base_color = Vec3(1.0f);
     water.transmission = 1.0f;
     water.thickness = 1.0f;
-    water.roughness = 0.0f;
+    water.roughness = 0.15f;  // rough boundaries let light sampling reach the interior
     water.specular = 1.0f;
     water.ior = 1.33f;
     water.attenuation_color = Vec3(0.55f, 0.8f, 0.7f);  // KHR_materials_volume absorption
@@ -69,10 +69,12 @@ SceneDesc make_murky_glass_scene() {
     milk.attenuation_distance = kInfinity;  // no absorption: white, scatters only
     milk.interior_scattering = Vec3(6.0f);
     milk.interior_g = 0.0f;
+    milk.roughness = 0.3f;  // frosted
     MaterialId m = s.add_material(milk);
     MaterialDesc clear = milk;
     clear.name = "clear glass";
     clear.interior_scattering = Vec3(0.0f);
+    clear.roughness = 0.0f;
     MaterialId c = s.add_material(clear);
     MaterialId lamp = s.add_material(diffuse_material("lamp", Vec3(0.0f), Vec3(12.0f)));
     s.add_object(shape_object("floor", ShapeKind::Quad, floor, scale_matrix({8, 1, 8})));

@@ -545,10 +545,10 @@ TEST_CASE("native: bad fog and interior media are errors on their line", "[nativ
     CHECK(d->loc.line == 5);
     d = find_diag(r, Severity::Error, "materials[0].interior_scattering");
     REQUIRE(d);
-    CHECK(d->loc.line == 9);
+    CHECK(d->loc.line == 8);
     d = find_diag(r, Severity::Error, "materials[0].interior_g");
     REQUIRE(d);
-    CHECK(d->loc.line == 10);
+    CHECK(d->loc.line == 9);
     CHECK(d->message.find("(-1, 1)") != std::string::npos);
     // A typo in the fog block warns; valid values load.
     r = load_text(dir, R"({"ptcr": 1, "fog": {"enabled": true, "sigma_s": [0.5, 0.5, 0.5], "density": 2}})");

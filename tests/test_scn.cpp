@@ -339,7 +339,11 @@ TEST_CASE("scn: fog maps to the global fog and fog=1 fills transparent interiors
     REQUIRE(s.objects.size() == 3);
     const MaterialDesc& inside = s.materials.at(static_cast<size_t>(s.objects[0].material));
     CHECK(inside.interior_scattering == s.fog.medium.sigma_s);
-    CHECK(-std::log(inside.attenuation_color.x) / inside.attenuation_distance == Approx(0.125f));
+    // Absorption: the fog's on top of the glass's own tint (rgb 0.9, squared, per unit).
+    const MaterialDesc& glass = s.materials[1];
+    const float own = -std::log(glass.attenuation_color.x) / glass.attenuation_distance;
+    CHECK(own > 0.0f);
+    CHECK(-std::log(inside.attenuation_color.x) / inside.attenuation_distance == Approx(own + 0.125f));
     CHECK(s.objects[2].material == 1);
     CHECK(max_component(s.materials[1].interior_scattering) == 0.0f);
     CHECK(find_diag(r, Severity::Warning, "not transparent"));
