@@ -35,23 +35,54 @@ float shadow_transmittance(const RenderScene& scene, Ray ray, float t_max) {
     return 0.0f;
 }
 
+// The same along a shadow segment (t in (0, 1)) that starts in the media `stack`: the
+// transmittance of each medium it crosses times alpha coverage; index-matched medium
+// boundaries are crossed (changing the medium), any other surface blocks it.
+Vec3 shadow_transmittance_media(const RenderScene& scene, Ray ray, MediumStack stack) {
+    if (!scene.effects().has(Effect::Alpha) && !scene.has_index_matched()) {
+        if (scene.occluded(ray, 1.0f)) return Vec3(0.0f);
+        const int32_t m = stack.current();
+        return m >= 0 ? scene.medium(m).transmittance(glm::length(ray.d)) : Vec3(1.0f);
+    }
+    Vec3 tr(1.0f);
+    const Vec3 end = ray.o + ray.d;
+    for (int i = 0; i < kMaxPassThrough; ++i) {
+        auto si = scene.intersect(ray, 1.0f);
+        if (const int32_t m = stack.current(); m >= 0)
+            tr *= scene.medium(m).transmittance((si ? si->t : 1.0f) * glm::length(ray.d));
+        if (!si) return tr;
+        const Material& mat = scene.material(si->info->material);
+        if (mat.index_matched) {
+            stack.cross(si->info->material, mat.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
+        } else {
+            if (!mat.has_alpha) return Vec3(0.0f);
+            const float a = scene.eval_alpha(*si);
+            if (a >= 1.0f) return Vec3(0.0f);
+            tr *= 1.0f - a;
+        }
+        if (!(max_component(tr) > 0.0f)) return Vec3(0.0f);
+        // Continue from the hit towards the same end point.
+        Vec3 o = offset_ray_origin(si->sp, ray.d);
+        ray = {o, end - o, si->sp.planar_prim, ray.skip_prim_end};
+    }
+    return Vec3(0.0f);
+}
+
 // Next-event estimation from a scattering point `ref` inside `med` (travel direction `dir`):
 // one light sample, weighted against phase-function sampling by the power heuristic; the
 // shadow segment is attenuated by the medium's transmittance.
 Vec3 medium_direct(const RenderScene& scene, const SurfacePoint& ref, const Vec3& dir,
-                   const HomogeneousMedium& med, float u_choose, Vec2 u_light,
-                   TraceCounters& counters) {
+                   const HomogeneousMedium& med, const MediumStack& stack, float u_choose,
+                   Vec2 u_light, TraceCounters& counters) {
     auto ls = sample_light(scene, ref, u_choose, u_light);
     if (!ls || ls->le == Vec3(0.0f)) return Vec3(0.0f);
     const float ph = hg_phase(med.g, glm::dot(dir, ls->wi));
     if (!(ph > 0.0f)) return Vec3(0.0f);
     ++counters.rays;
-    const Ray shadow = spawn_ray_to(ref, ls->point);
-    const float vis = shadow_transmittance(scene, shadow, 1.0f);
-    if (!(vis > 0.0f)) return Vec3(0.0f);
-    const Vec3 tr = med.transmittance(glm::length(shadow.d));
+    const Vec3 tr = shadow_transmittance_media(scene, spawn_ray_to(ref, ls->point), stack);
+    if (!(max_component(tr) > 0.0f)) return Vec3(0.0f);
     const float w = power_heuristic(ls->pdf, ph);
-    return ls->le * tr * (ph * vis * w / ls->pdf);
+    return ls->le * tr * (ph * w / ls->pdf);
 }
 }  // namespace
 
@@ -115,7 +146,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
                     ref.p = ray.o + dir * ms.t;
                     float u_choose = sampler.get1d();
                     Vec2 u_light = sampler.get2d();
-                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, u_choose, u_light, counters);
+                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, counters);
                     sampler.get1d();  // the lobe choice of a surface vertex: unused here
                     // Phase sampling is exact, so the weight phase / pdf is 1.
                     const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
@@ -128,6 +159,16 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
                     continue;
                 }
                 if (!(max_component(beta) > 0.0f)) break;
+            }
+            // An index-matched medium boundary: crossed without a bounce, like alpha below.
+            if (si && pass_through < kMaxPassThrough) {
+                const Material& bm = scene_.material(si->info->material);
+                if (bm.index_matched) {
+                    media.cross(si->info->material, bm.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
+                    ray = spawn_ray(si->sp, ray.d);
+                    ++pass_through;
+                    continue;
+                }
             }
         }
 
@@ -182,20 +223,20 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
                 if (f != Vec3(0.0f)) {
                     ++counters.rays;
                     const Ray shadow = spawn_ray_to(si->sp, ls->point);
-                    float tr = shadow_transmittance(scene_, shadow, 1.0f);
-                    if (tr > 0.0f) {
-                        float pb = bsdf.pdf(wo, ls->wi);
-                        float w = power_heuristic(ls->pdf, pb);
-                        Vec3 contrib = beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
-                        if constexpr (kMedia) {
-                            // The shadow ray crosses the medium on its side of the surface.
-                            int32_t sm = media.current();
-                            const float side = glm::dot(ls->wi, si->sp.ng);
-                            if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
-                                sm = media.after(si->info->material, mat.interior_medium, side < 0.0f);
-                            if (sm >= 0) contrib *= scene_.medium(sm).transmittance(glm::length(shadow.d));
-                        }
-                        L += contrib;
+                    const float pb = bsdf.pdf(wo, ls->wi);
+                    const float w = power_heuristic(ls->pdf, pb);
+                    if constexpr (kMedia) {
+                        // The shadow ray starts in the medium on its side of the surface.
+                        MediumStack side_media = media;
+                        const float side = glm::dot(ls->wi, si->sp.ng);
+                        if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
+                            side_media.cross(si->info->material, mat.interior_medium, side < 0.0f);
+                        const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
+                        if (max_component(tr) > 0.0f)
+                            L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf);
+                    } else {
+                        float tr = shadow_transmittance(scene_, shadow, 1.0f);
+                        if (tr > 0.0f) L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
                     }
                 }
             }

@@ -22,6 +22,9 @@ struct Material {
     bool is_plain_diffuse = true;  ///< no specular, metal, transmission, coat, sheen or textures
     bool has_alpha = false;        ///< mask or blend with alpha < 1 somewhere
     int32_t interior_medium = -1;  ///< volumetric: index of its interior medium (-1 = clear)
+    /// An invisible boundary of a medium (volumetric, transmission 1, IOR 1, untinted, no other
+    /// lobes): with media, paths and shadow rays cross it without a bounce (medium.cpp).
+    bool index_matched = false;
     bool is_emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
     /// Thick (volumetric) transmission: light refracts into a medium and is absorbed over distance.
     bool is_volumetric() const { return desc.transmission > 0.0f && desc.thickness > 0.0f; }

@@ -96,6 +96,16 @@ MediaSet bake_media(const SceneDesc& desc, std::vector<Material>& materials, con
         HomogeneousMedium m = HomogeneousMedium::make(coeff(sa), coeff(d.interior_scattering), asym(d.interior_g));
         if (clamped)
             diag.warning(loc, "material '" + d.name + "': interior medium coefficients clamped");
+        // A boundary that neither bends, reflects nor tints light only delimits the medium.
+        bool textured = false;
+        for (const TextureSlot* t : {&d.base_color_texture, &d.transmission_texture, &d.normal_texture,
+                                     &d.metallic_roughness_texture, &d.emissive_texture, &d.clearcoat_texture})
+            textured |= t->present();
+        mat.index_matched = d.transmission == 1.0f && d.ior == 1.0f && d.metallic == 0.0f &&
+                            d.base_color == Vec3(1.0f) && d.clearcoat == 0.0f &&
+                            max_component(d.sheen_color) == 0.0f && !mat.is_emissive() && !d.unlit &&
+                            d.alpha_mode == AlphaMode::Opaque && !textured;
+        set.index_matched |= mat.index_matched;
         if (!(max_component(m.sigma_t) > 0.0f)) continue;
         mat.interior_medium = static_cast<int32_t>(set.media.size());
         set.media.push_back(m);

@@ -50,11 +50,13 @@ struct HomogeneousMedium {
 struct MediaSet {
     std::vector<HomogeneousMedium> media;
     int32_t fog = -1;  ///< the medium outside closed objects, or -1 (vacuum)
+    bool index_matched = false;  ///< some material is an index-matched medium boundary
 };
 
 /// Builds the fog and an interior medium for every closed volumetric material (transmission
 /// and thickness > 0) that absorbs (attenuation_distance) or scatters (interior_scattering);
-/// sets each material's interior_medium. Out-of-range values are clamped with a warning.
+/// sets each material's interior_medium and index_matched. Out-of-range values are clamped
+/// with a warning.
 /// Adds Effect::Media when anything scatters or the fog is on.
 MediaSet bake_media(const SceneDesc& desc, std::vector<Material>& materials, const FileLoc& loc,
                     Diagnostics& diag, EffectSet& effects);

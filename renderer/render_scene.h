@@ -85,6 +85,8 @@ public:
     int32_t fog_medium() const { return media_.fog; }
     /// True when some ray segment may travel through a medium (the integrator tracks media).
     bool has_media() const { return !media_.media.empty(); }
+    /// True when some material is an index-matched medium boundary (Material::index_matched).
+    bool has_index_matched() const { return media_.index_matched; }
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
     const Bvh& bvh() const { return bvh_; }

@@ -345,57 +345,90 @@ TEST_CASE("Absorbing, scattering sphere agrees with an analog random walk", "[me
 TEST_CASE("Fog with an area light: light sampling with MIS agrees with phase sampling alone", "[media][render]") {
     // The same lamp once as a sampled light, once hidden from light sampling (a constant
     // emissive texture): NEE from scattering points and surfaces must give the same mean.
-    auto make = [](bool hide) {
-        SceneDesc s;
-        MaterialId floor = s.add_material(diffuse_material("floor", Vec3(0.6f)));
-        ObjectDesc f;
-        f.shape = ShapeKind::Quad;
-        f.material = floor;
-        f.transform = scale_matrix({3, 1, 3});
-        s.add_object(f);
-        MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(3.0f, 2.5f, 2.0f));
-        if (hide) {
-            TextureDesc one;
-            one.kind = TextureDesc::Kind::Checker;
-            one.checker_a = one.checker_b = Vec3(1.0f);
-            lamp.emissive_texture.texture = s.add_texture(one);
+    // Config 0: global chromatic fog. Config 1: no fog, but a bounded fog (an index-matched box
+    // with a scattering, absorbing interior) that shadow rays and paths cross.
+    for (int cfg = 0; cfg < 2; ++cfg) {
+        auto make = [cfg](bool hide) {
+            SceneDesc s;
+            MaterialId floor = s.add_material(diffuse_material("floor", Vec3(0.6f)));
+            ObjectDesc f;
+            f.shape = ShapeKind::Quad;
+            f.material = floor;
+            f.transform = scale_matrix({3, 1, 3});
+            s.add_object(f);
+            MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(3.0f, 2.5f, 2.0f));
+            if (hide) {
+                TextureDesc one;
+                one.kind = TextureDesc::Kind::Checker;
+                one.checker_a = one.checker_b = Vec3(1.0f);
+                lamp.emissive_texture.texture = s.add_texture(one);
+            }
+            ObjectDesc l;
+            l.shape = ShapeKind::Quad;
+            l.material = s.add_material(lamp);
+            l.transform = compose_trs({0.2, 1.2, 0}, {180, 0, 15}, {1.5, 1, 1.5});  // faces down
+            s.add_object(l);
+            if (cfg == 0) {
+                s.fog.enabled = true;
+                s.fog.medium.sigma_s = Vec3(0.3f, 0.5f, 0.8f);
+                s.fog.medium.sigma_a = Vec3(0.1f, 0.0f, 0.05f);
+                s.fog.medium.g = 0.4f;
+            } else {
+                ObjectDesc box;
+                box.shape = ShapeKind::Box;
+                box.material = s.add_material(index_matched(Vec3(0.6f, 0.9f, 1.2f), Vec3(0.8f, 0.9f, 1.0f), 1.0f, -0.3f));
+                box.transform = compose_trs({0.3, 0.525, 0.2}, {0, 20, 0}, {1.2, 0.475, 1.0});
+                s.add_object(box);
+            }
+            return s;
+        };
+        auto lit = bake(make(false)), hidden = bake(make(true));
+        REQUIRE_FALSE(lit->lights().empty());
+        REQUIRE(hidden->lights().empty());
+        CHECK(lit->has_index_matched() == (cfg == 1));
+        test::Rng rng(5);
+        double z2 = 0.0;
+        int n = 0;
+        for (int r = 0; r < 24; ++r) {
+            // Rays from a camera position into the fog, towards the floor and the lamp.
+            Vec3 target(rng.uniform(-1.5f, 1.5f), rng.uniform(0.0f, 1.0f), rng.uniform(-1.5f, 1.5f));
+            Vec3 o(0.0f, 0.8f, 3.0f);
+            Ray ray{o, glm::normalize(target - o)};
+            Estimate a = estimate(*lit, ray, 4000, 16, 1, static_cast<uint64_t>(r));
+            Estimate b = estimate(*hidden, ray, 16000, 16, 2, static_cast<uint64_t>(r));
+            CHECK(a.invalid + b.invalid == 0);
+            for (int c = 0; c < 3; ++c) {
+                double v = a.var[c] + b.var[c];
+                if (v <= 0) continue;
+                z2 += (a.mean[c] - b.mean[c]) * (a.mean[c] - b.mean[c]) / v;
+                ++n;
+            }
         }
-        ObjectDesc l;
-        l.shape = ShapeKind::Quad;
-        l.material = s.add_material(lamp);
-        l.transform = compose_trs({0.2, 1.2, 0}, {180, 0, 15}, {1.5, 1, 1.5});  // faces down
-        s.add_object(l);
-        s.fog.enabled = true;
-        s.fog.medium.sigma_s = Vec3(0.3f, 0.5f, 0.8f);
-        s.fog.medium.sigma_a = Vec3(0.1f, 0.0f, 0.05f);
-        s.fog.medium.g = 0.4f;
-        return s;
-    };
-    auto lit = bake(make(false)), hidden = bake(make(true));
-    REQUIRE_FALSE(lit->lights().empty());
-    REQUIRE(hidden->lights().empty());
-    test::Rng rng(5);
-    double z2 = 0.0;
-    int n = 0;
-    for (int r = 0; r < 24; ++r) {
-        // Rays from a camera position into the fog, towards the floor and the lamp.
-        Vec3 target(rng.uniform(-1.5f, 1.5f), rng.uniform(0.0f, 1.0f), rng.uniform(-1.5f, 1.5f));
-        Vec3 o(0.0f, 0.8f, 3.0f);
-        Ray ray{o, glm::normalize(target - o)};
-        Estimate a = estimate(*lit, ray, 4000, 16, 1, static_cast<uint64_t>(r));
-        Estimate b = estimate(*hidden, ray, 16000, 16, 2, static_cast<uint64_t>(r));
-        CHECK(a.invalid + b.invalid == 0);
-        for (int c = 0; c < 3; ++c) {
-            double v = a.var[c] + b.var[c];
-            if (v <= 0) continue;
-            z2 += (a.mean[c] - b.mean[c]) * (a.mean[c] - b.mean[c]) / v;
-            ++n;
-        }
+        INFO("config " << cfg << ": mean z^2 " << z2 / n << " over " << n);
+        REQUIRE(n > 50);
+        CHECK(z2 / n < 1.6);
+        CHECK(z2 / n > 0.5);
     }
-    INFO("mean z^2 " << z2 / n << " over " << n);
-    REQUIRE(n > 50);
-    CHECK(z2 / n < 1.6);
-    CHECK(z2 / n > 0.5);
+}
+
+TEST_CASE("Furnace: refracting glass with a non-absorbing scattering interior renders 1", "[media][render][furnace]") {
+    // A real (IOR 1.5) boundary: paths refract in and out, the medium stack follows them, and
+    // R + T = 1 at each interface keeps the furnace at 1.
+    SceneDesc s;
+    MaterialDesc glass = index_matched(Vec3(2.0f, 1.0f, 0.5f), Vec3(1.0f), kInfinity, 0.5f);
+    glass.ior = 1.5f;
+    ObjectDesc sph;
+    sph.shape = ShapeKind::Sphere;
+    sph.material = s.add_material(glass);
+    s.add_object(sph);
+    s.background.color = Vec3(1.0f);
+    auto scene = bake(s);
+    CHECK_FALSE(scene->has_index_matched());
+    for (const Ray& r : {Ray{{0, 0, 3}, {0, 0, -1}}, Ray{{0.8f, 0.1f, 3}, {0, 0, -1}}}) {
+        Estimate e = estimate(*scene, r, 20000, 100000, 6);
+        CHECK(e.invalid == 0);
+        check_close(e, Vec3d(1.0), 4.5, 2e-3);
+    }
 }
 
 TEST_CASE("Media: no NaN or Inf in extreme configurations", "[media][render]") {
