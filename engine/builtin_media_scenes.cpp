@@ -31,6 +31,17 @@ SceneDesc make_fog_shafts_scene() {
                                   compose_trs({x, 3.2, 0.0}, {0, 0, 0}, {0.36, 0.05, 3.0})));
     }
     s.add_object(shape_object("lamp", ShapeKind::Quad, lamp, compose_trs({0.8, 8.0, -0.5}, {180, 0, 0}, {0.6, 1, 0.6})));
+    // A fog-free bubble around the lamp (an index-matched box with a clear interior): no fog
+    // right next to the lamp, where it would be lit far more brightly than anything in view.
+    MaterialDesc bubble;
+    bubble.name = "fog-free bubble";
+    bubble.base_color = Vec3(1.0f);
+    bubble.transmission = 1.0f;
+    bubble.thickness = 1.0f;
+    bubble.roughness = 0.0f;
+    bubble.ior = 1.0f;
+    s.add_object(shape_object("fog-free bubble", ShapeKind::Box, s.add_material(bubble),
+                              compose_trs({0.0, 6.5, 0.0}, {0, 0, 0}, {4.0, 3.0, 4.0})));
     s.fog.enabled = true;
     s.fog.medium.sigma_s = Vec3(0.08f);
     s.fog.medium.sigma_a = Vec3(0.01f);
@@ -55,7 +66,7 @@ SceneDesc make_murky_glass_scene() {
     water.base_color = Vec3(1.0f);
     water.transmission = 1.0f;
     water.thickness = 1.0f;
-    water.roughness = 0.15f;  // rough boundaries let light sampling reach the interior
+    water.roughness = 0.3f;  // rough boundaries let light sampling reach the interior
     water.specular = 1.0f;
     water.ior = 1.33f;
     water.attenuation_color = Vec3(0.55f, 0.8f, 0.7f);  // KHR_materials_volume absorption
@@ -67,7 +78,7 @@ SceneDesc make_murky_glass_scene() {
     milk.name = "milky glass";
     milk.ior = 1.5f;
     milk.attenuation_distance = kInfinity;  // no absorption: white, scatters only
-    milk.interior_scattering = Vec3(6.0f);
+    milk.interior_scattering = Vec3(4.0f);
     milk.interior_g = 0.0f;
     milk.roughness = 0.3f;  // frosted
     MaterialId m = s.add_material(milk);
@@ -78,11 +89,11 @@ SceneDesc make_murky_glass_scene() {
     MaterialId c = s.add_material(clear);
     MaterialId lamp = s.add_material(diffuse_material("lamp", Vec3(0.0f), Vec3(12.0f)));
     s.add_object(shape_object("floor", ShapeKind::Quad, floor, scale_matrix({8, 1, 8})));
-    s.add_object(shape_object("water cube", ShapeKind::Box, w, compose_trs({-1.3, 0.8, 0}, {0, 25, 0}, Vec3d(0.8))));
+    s.add_object(shape_object("water cube", ShapeKind::Box, w, compose_trs({-1.3, 0.801, 0}, {0, 25, 0}, Vec3d(0.8))));
     s.add_object(shape_object("milky sphere", ShapeKind::Sphere, m, compose_trs({0.5, 0.7, 0.6}, {0, 0, 0}, Vec3d(0.7))));
     s.add_object(shape_object("clear sphere", ShapeKind::Sphere, c, compose_trs({1.9, 0.6, -0.4}, {0, 0, 0}, Vec3d(0.6))));
     s.add_object(shape_object("lamp", ShapeKind::Quad, lamp, compose_trs({1.0, 4.0, 2.0}, {150, 0, 0}, {1.5, 1, 1.0})));
-    s.background.color = Vec3(0.12f, 0.14f, 0.18f);
+    s.background.color = Vec3(0.25f, 0.28f, 0.35f);
     CameraDesc cam;
     cam.name = "front";
     cam.position = {0.0, 2.0, 6.0};
