@@ -223,8 +223,6 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
                 if (f != Vec3(0.0f)) {
                     ++counters.rays;
                     const Ray shadow = spawn_ray_to(si->sp, ls->point);
-                    const float pb = bsdf.pdf(wo, ls->wi);
-                    const float w = power_heuristic(ls->pdf, pb);
                     if constexpr (kMedia) {
                         // The shadow ray starts in the medium on its side of the surface.
                         MediumStack side_media = media;
@@ -232,11 +230,17 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, IndependentSampler& sampler,
                         if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
                             side_media.cross(si->info->material, mat.interior_medium, side < 0.0f);
                         const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
-                        if (max_component(tr) > 0.0f)
+                        if (max_component(tr) > 0.0f) {
+                            float w = power_heuristic(ls->pdf, bsdf.pdf(wo, ls->wi));
                             L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf);
+                        }
                     } else {
                         float tr = shadow_transmittance(scene_, shadow, 1.0f);
-                        if (tr > 0.0f) L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
+                        if (tr > 0.0f) {
+                            float pb = bsdf.pdf(wo, ls->wi);
+                            float w = power_heuristic(ls->pdf, pb);
+                            L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
+                        }
                     }
                 }
             }

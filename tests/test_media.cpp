@@ -530,3 +530,31 @@ TEST_CASE("Power heuristic stays finite for huge pdfs (tiny lights far away in f
     CHECK(power_heuristic(3e19f, 3e19f) == Approx(0.5f));
     CHECK(power_heuristic(2.0f, 1.0f) == Approx(0.8f));
 }
+
+TEST_CASE("Each path vertex has its own sampler dimensions: two alpha layers of 0.5 pass 0.25", "[media][render]") {
+    // Alpha pass-throughs used to reuse the dimensions of the vertex they skipped, so the
+    // second layer repeated the first one's decision (0.5 instead of 0.25). With and without
+    // media (the two integrator variants).
+    for (bool fog : {false, true}) {
+        SceneDesc s;
+        add_emitter(s, Vec3(1.0f), 0.0);
+        MaterialDesc veil = diffuse_material("veil", Vec3(0.0f));
+        veil.alpha_mode = AlphaMode::Blend;
+        veil.alpha = 0.5f;
+        MaterialId vm = s.add_material(veil);
+        for (double z : {0.5, 1.0}) {
+            ObjectDesc q;
+            q.shape = ShapeKind::Quad;
+            q.material = vm;
+            q.transform = compose_trs({0, 0, z}, {90, 0, 0}, {5, 1, 5});
+            s.add_object(q);
+        }
+        s.fog.enabled = fog;
+        s.fog.medium.sigma_a = Vec3(1e-7f);  // media on, no visible effect
+        auto scene = bake(s);
+        CHECK(scene->has_media() == fog);
+        Estimate e = estimate(*scene, Ray{{0, 0, 2}, {0, 0, -1}}, 40000, 4, 8);
+        INFO((fog ? "with" : "without") << " media: " << e.mean.x << " +- " << std::sqrt(e.var.x));
+        check_close(e, Vec3d(0.25), 4.5, 1e-3);
+    }
+}
