@@ -5,6 +5,7 @@ add_library(ptcr_engine STATIC
   background.cpp
   mesh_shapes.cpp
   builtin_scenes.cpp
+  builtin_media_scenes.cpp
   scene_loader.cpp
   image.cpp
   loaders/gltf_loader.cpp

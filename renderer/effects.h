@@ -25,6 +25,7 @@ enum class Effect : uint32_t {
     EnvironmentMap = 1u << 14,  ///< an HDR environment map, importance-sampled
     Sky = 1u << 15,             ///< the analytic daylight sky
     Sun = 1u << 16,             ///< the sun disk (or a delta sun)
+    Media = 1u << 17,         ///< scattering media: fog or scattering interiors (renderer/medium.h)
 };
 
 class EffectSet {
@@ -50,6 +51,7 @@ inline std::vector<std::string> EffectSet::names() const {
         {Effect::Unlit, "unlit"},                         {Effect::PunctualLights, "punctual_lights"},
         {Effect::EnvironmentMap, "environment_map"},     {Effect::Sky, "sky"},
         {Effect::Sun, "sun"},
+        {Effect::Media, "media"},
     };
     std::vector<std::string> out;
     for (const auto& [e, name] : kNames)

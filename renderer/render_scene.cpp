@@ -21,6 +21,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     // Materials: index 0 is the default grey; scene materials follow.
     s.materials_.push_back(Material{});
     for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_.size(), loc, diag, s.effects_));
+    s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
     auto material_index = [&](MaterialId id) -> int32_t {
         return (id >= 0 && static_cast<size_t>(id) < desc.materials.size()) ? id + 1 : 0;
     };

@@ -13,6 +13,7 @@
 #include "renderer/lights.h"
 #include "renderer/material.h"
 #include "renderer/scene_lighting.h"
+#include "renderer/medium.h"
 #include "renderer/sphere.h"
 #include "renderer/texture.h"
 
@@ -84,6 +85,14 @@ public:
     const Vec3& background() const { return lighting_.background; }
     /// Background, sun and punctual lights.
     const SceneLighting& lighting() const { return lighting_; }
+    /// Participating media (fog and interiors); Material::interior_medium indexes them.
+    const HomogeneousMedium& medium(int32_t id) const { return media_.media[static_cast<size_t>(id)]; }
+    /// The medium outside closed objects (global fog), or -1 for vacuum.
+    int32_t fog_medium() const { return media_.fog; }
+    /// True when some ray segment may travel through a medium (the integrator tracks media).
+    bool has_media() const { return !media_.media.empty(); }
+    /// True when some material is an index-matched medium boundary (Material::index_matched).
+    bool has_index_matched() const { return media_.index_matched; }
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
     const Bvh& bvh() const { return bvh_; }
@@ -116,6 +125,7 @@ private:
     std::vector<Material> materials_;
     std::vector<Light> lights_;
     LightSampler light_sampler_;
+    MediaSet media_;
     Bvh bvh_;
     bool use_bvh_ = true;
     SceneLighting lighting_;

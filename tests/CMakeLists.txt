@@ -14,6 +14,7 @@ add_executable(ptcr_tests
   test_image_io.cpp
   test_scene.cpp
   test_bsdf.cpp
+  test_media.cpp
 )
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
@@ -43,6 +44,8 @@ ptcr_cli_test(help 0 "render" --help)
 ptcr_cli_test(version 0 "ptcr [0-9]" --version)
 ptcr_cli_test(render_help 0 "--spp" render --help)
 ptcr_cli_test(scenes 0 "builtin:cornell" scenes)
+ptcr_cli_test(scenes_media 0 "builtin:murky-glass" scenes)
+ptcr_cli_test(info_media 0 "effects .*media" info builtin:fog-shafts)
 ptcr_cli_test(info 0 "emissive_geometry" info builtin:cornell)
 ptcr_cli_test(info_json 0 "\"triangles\": 36" info --json builtin:cornell)
 ptcr_cli_test(missing_file 1 "error: .*no-such-scene.json: no such file" render no-such-scene.json -q)
