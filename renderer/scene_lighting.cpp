@@ -27,7 +27,7 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
         lt.radius = std::fmax(0.5f * glm::length(bounds.extent()), 1e-3f);
         if (!std::isfinite(lt.radius) || !is_finite(lt.center)) lt = SceneLighting{};
     }
-    const double r = lt.radius;
+    const double r = double(lt.radius);
     BackgroundDesc bg = desc.background;
     if (background_override) {
         bg = BackgroundDesc{};
