@@ -8,6 +8,7 @@
 
 #include "engine/builtin_scenes.h"
 #include "renderer/camera.h"
+#include "renderer/environment.h"
 #include "renderer/punctual.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
@@ -261,4 +262,54 @@ TEST_CASE("Sky scenes render without NaN; a sun below the horizon is off; the sk
     double mean = 0;
     for (float v : f.rgb) mean += double(v);
     CHECK(mean > 0.0);
+}
+
+TEST_CASE("MIS with a non-uniform map and a sun: a diffuse plane gets (1/pi) * integral of L cos", "[render][lights]") {
+    // A map with a hot spot above the plane and a dim gradient, rotated, plus a 5-degree sun:
+    // light sampling and BSDF sampling both find both lights; any error in a pdf or a MIS
+    // weight biases the mean.
+    SceneDesc s = plane_scene();
+    Image img;
+    img.width = 32;
+    img.height = 16;
+    img.channels = 3;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 32; ++x) {
+            Vec3 c(0.1f + 0.02f * float(x), 0.2f, 0.05f * float(16 - y));
+            if (x >= 20 && x < 22 && y >= 3 && y < 5) c = Vec3(80.0f, 60.0f, 40.0f);
+            img.f32.insert(img.f32.end(), {c.x, c.y, c.z});
+        }
+    use_map(s, s.add_image(img));
+    s.background.rotation_deg = 30.0f;
+    s.sun.enabled = true;
+    s.sun.elevation_deg = 50.0f;
+    s.sun.azimuth_deg = -100.0f;
+    s.sun.angular_diameter_deg = 5.0f;
+    s.sun.irradiance = 1.5f;
+    Diagnostics d;
+    auto scene = RenderScene::bake(s, {}, d);
+    const EnvironmentMap& env = *scene->lighting().env;
+    // (1/pi) * integral over the upper hemisphere of L cos, by quadrature of the bilinear map.
+    double e = 0;
+    const int nt = 512, np = 1024;
+    for (int i = 0; i < nt; ++i)
+        for (int j = 0; j < np; ++j) {
+            double th = (i + 0.5) / nt * M_PI / 2, ph = (j + 0.5) / np * 2 * M_PI;
+            Vec3 w(float(std::sin(th) * std::cos(ph)), float(std::cos(th)), float(std::sin(th) * std::sin(ph)));
+            e += double(env.eval(w).y) * std::cos(th) * std::sin(th);
+        }
+    e *= (M_PI / 2 / nt) * (2 * M_PI / np);
+    const double expect = (e + 1.5 * std::sin(glm::radians(50.0))) / M_PI;
+    FilmSnapshot f = render(s, 16, 16, 256, 1);
+    double sum = 0, var = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            sum += double(f.pixel(x, y).y);
+            var += double(f.variance[size_t(y) * 16 + size_t(x)]);
+        }
+    // Luminance variance stands in for the green channel's (same order of magnitude).
+    double mean = sum / 256, sigma = std::sqrt(var) / 256;
+    INFO("mean " << mean << " expected " << expect << " sigma " << sigma);
+    CHECK(std::fabs(mean - expect) < 5 * sigma + 1e-4 * expect);
+    CHECK(sigma < 0.02 * expect);
 }
