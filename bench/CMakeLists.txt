@@ -7,3 +7,6 @@ set_target_properties(ptcr_session_bench ptcr_bvh_vs_brute PROPERTIES RUNTIME_OU
 add_executable(ptcr_load_bench load_bench.cpp)
 target_link_libraries(ptcr_load_bench PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(ptcr_kernel_bench kernel_bench.cpp)
+target_link_libraries(ptcr_kernel_bench PRIVATE ptcr_renderer ptcr_warnings)
+set_target_properties(ptcr_kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -6,6 +6,8 @@ add_library(ptcr_engine STATIC
   mesh_shapes.cpp
   builtin_scenes.cpp
   builtin_media_scenes.cpp
+  builtin_seed_scenes.cpp
+  procedural.cpp
   scene_loader.cpp
   image.cpp
   loaders/gltf_loader.cpp

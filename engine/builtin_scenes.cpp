@@ -14,6 +14,14 @@ const std::vector<BuiltinSceneInfo>& builtin_scenes() {
         {"materials", "material chart: rows of metal, plastic, glass, coated and sheen spheres by roughness"},
         {"fog-shafts", "light shafts: an area light shining through slits in a slab into thin fog"},
         {"murky-glass", "scattering interiors: murky water, milky and clear glass on a floor"},
+        {"seed-outdoor", "PTCR 2.0 #1: a 200k-triangle glass blob and a metal knot on a bumpy carpet under the sky, shallow focus"},
+        {"seed-sun-slit", "PTCR 2.0 #2: the sun through a slit into a room in thin fog, a glowing cube and a mirror"},
+        {"seed-sphere-chart", "PTCR 2.0 #3: 11x11 spheres, metal along x and roughness along y, low sun"},
+        {"seed-water", "PTCR 2.0 #4: normal-mapped water with fog inside, objects standing in it"},
+        {"seed-cornell-spheres", "PTCR 2.0 #5: the Cornell box with diffuse, glass and metal spheres in light fog"},
+        {"seed-nested", "PTCR 2.0 #6: a metal cube in a glass sphere on a glass cube holding a metal sphere"},
+        {"seed-glow-fog", "PTCR 2.0 #7: a glowing 400k-triangle knot in dense fog"},
+        {"seed-rgb-shafts", "PTCR 2.0 #8: red, green and blue lights shining through a glass ball into fog"},
     };
     return kScenes;
 }
@@ -25,6 +33,14 @@ std::optional<SceneDesc> make_builtin_scene(const std::string& name) {
     if (name == "materials") return make_material_chart();
     if (name == "fog-shafts") return make_fog_shafts_scene();
     if (name == "murky-glass") return make_murky_glass_scene();
+    if (name == "seed-outdoor") return make_seed_outdoor_scene();
+    if (name == "seed-sun-slit") return make_seed_sun_slit_scene();
+    if (name == "seed-sphere-chart") return make_seed_sphere_chart_scene();
+    if (name == "seed-water") return make_seed_water_scene();
+    if (name == "seed-cornell-spheres") return make_seed_cornell_spheres_scene();
+    if (name == "seed-nested") return make_seed_nested_scene();
+    if (name == "seed-glow-fog") return make_seed_glow_fog_scene();
+    if (name == "seed-rgb-shafts") return make_seed_rgb_shafts_scene();
     return std::nullopt;
 }
 

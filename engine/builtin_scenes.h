@@ -26,6 +26,15 @@ SceneDesc make_material_chart();
 SceneDesc make_fog_shafts_scene();
 /// Closed transmissive objects with scattering interiors (engine/builtin_media_scenes.cpp).
 SceneDesc make_murky_glass_scene();
+/// PTCR 2.0's eight demonstrations (engine/builtin_seed_scenes.cpp).
+SceneDesc make_seed_outdoor_scene();
+SceneDesc make_seed_sun_slit_scene();
+SceneDesc make_seed_sphere_chart_scene();
+SceneDesc make_seed_water_scene();
+SceneDesc make_seed_cornell_spheres_scene();
+SceneDesc make_seed_nested_scene();
+SceneDesc make_seed_glow_fog_scene();
+SceneDesc make_seed_rgb_shafts_scene();
 /// A diffuse sphere of the given albedo under a uniform white environment: a furnace.
 SceneDesc make_furnace_scene(float albedo);
 

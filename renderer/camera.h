@@ -18,6 +18,8 @@ public:
     bool has_depth_of_field() const { return lens_radius_ > 0.0f; }
     /// The angle (radians) one pixel subtends at the centre of the image.
     float pixel_spread() const { return 2.0f * tan_half_v_ / static_cast<float>(height_); }
+    /// The centre of the lens (pinhole position).
+    const Vec3& origin() const { return origin_; }
     int width() const { return width_; }
     int height() const { return height_; }
 

@@ -1,5 +1,8 @@
 #include "renderer/integrator.h"
 
+#include <algorithm>
+#include <vector>
+
 #include "renderer/lights.h"
 #include "renderer/material.h"
 #include "renderer/medium.h"
@@ -86,8 +89,43 @@ Vec3 medium_direct(const RenderScene& scene, const SurfacePoint& ref, const Vec3
 }
 }  // namespace
 
-PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings settings)
-    : scene_(scene), settings_(settings), media_(scene.has_media()) {}
+PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings settings,
+                               const Vec3* camera_origin)
+    : scene_(scene), settings_(settings), media_(scene.has_media() || settings.all_effects_kernel),
+      camera_media_(scene.fog_medium()) {
+    if (media_ && camera_origin) camera_media_ = media_at(scene, *camera_origin);
+}
+
+MediumStack media_at(const RenderScene& scene, const Vec3& p) {
+    // Walk out along a fixed direction: a closed object whose boundary is left before it was
+    // entered contains p. The first such exit is the innermost object.
+    const Vec3 d = glm::normalize(Vec3(0.5377f, 0.8113f, 0.2295f));
+    struct Seen {
+        int32_t material, object;
+        bool entered;
+    };
+    std::vector<Seen> seen;
+    std::vector<std::pair<int32_t, int32_t>> containing;  // (material, medium), innermost first
+    Ray ray{p, d};
+    for (int i = 0; i < 256; ++i) {
+        auto si = scene.intersect(ray);
+        if (!si) break;
+        const int32_t mid = si->info->material;
+        const Material& mat = scene.material(mid);
+        if (mat.is_volumetric() || mat.index_matched) {
+            const bool entering = glm::dot(d, si->sp.ng) < 0.0f;
+            const int32_t obj = si->info->object;
+            auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& s) { return s.object == obj && s.entered; });
+            if (entering) seen.push_back({mid, obj, true});
+            else if (it != seen.end()) seen.erase(it);
+            else containing.emplace_back(mid, mat.interior_medium);
+        }
+        ray = spawn_ray(si->sp, d);
+    }
+    MediumStack stack(scene.fog_medium());
+    for (auto it = containing.rbegin(); it != containing.rend(); ++it) stack.cross(it->first, it->second, true);
+    return stack;
+}
 
 Vec3 PathIntegrator::li(const Ray& camera_ray, Sampler& sampler,
                         TraceCounters& counters) const {
@@ -105,7 +143,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
     float prev_pdf = 0.0f;   // solid-angle pdf of the direction that produced `ray` (BSDF or phase)
     float eta_scale = 1.0f;  // radiance scaling by refraction, undone for Russian roulette
     Vec3 prev_p(0.0f);
-    MediumStack media(scene_.fog_medium());  // the camera is outside closed objects
+    MediumStack media = camera_media_;  // the closed objects the camera is inside
     const bool have_lights = !scene_.light_sampler().empty();
     int depth = 0;  // scattering events so far: surface bounces and scatterings in media
     int pass_through = 0;

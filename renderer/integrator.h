@@ -5,6 +5,7 @@
 
 #include "engine/math.h"
 #include "engine/scene_desc.h"
+#include "renderer/medium.h"
 #include "renderer/ray.h"
 #include "renderer/sampler.h"
 
@@ -32,6 +33,9 @@ struct IntegratorSettings {
     SamplerKind sampler = SamplerKind::Independent;
     DebugView debug_view = DebugView::Beauty;
     int debug_bounce = 1;
+    /// Use the kernel that handles every effect even when the scene lacks some (to measure
+    /// what specialization saves; bench/kernel_bench.cpp).
+    bool all_effects_kernel = false;
 };
 
 /// Per-thread counters, summed after a pass.
@@ -39,9 +43,15 @@ struct TraceCounters {
     uint64_t rays = 0;  ///< closest-hit and shadow rays
 };
 
+/// The media a point is in: the global fog and the interiors of the closed objects around it.
+MediumStack media_at(const RenderScene& scene, const Vec3& p);
+
 class PathIntegrator {
 public:
-    PathIntegrator(const RenderScene& scene, IntegratorSettings settings);
+    /// `camera_origin`: where camera rays start, to find the media the camera is inside
+    /// (fog, or the interior of closed objects around it); null = only the global fog.
+    PathIntegrator(const RenderScene& scene, IntegratorSettings settings,
+                   const Vec3* camera_origin = nullptr);
 
     /// Radiance along the camera ray. The sampler is positioned after the camera dimensions.
     Vec3 li(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters) const;
@@ -58,6 +68,7 @@ private:
     const RenderScene& scene_;
     IntegratorSettings settings_;
     bool media_ = false;  ///< the scene has participating media (fog, absorbing or scattering interiors)
+    MediumStack camera_media_;
 };
 
 }  // namespace ptcr

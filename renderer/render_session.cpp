@@ -109,7 +109,7 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
     const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
     const int n_tiles = tiles_x * tiles_y;
     const int threads = settings_.threads > 0 ? settings_.threads : omp_get_num_procs();
-    const PathIntegrator integrator(*scene_, settings_.integrator);
+    const PathIntegrator integrator(*scene_, settings_.integrator, &camera_.origin());
     const DebugView view = settings_.integrator.debug_view;
     const bool debug = is_surface_debug_view(view);
     const float spread = camera_.pixel_spread();

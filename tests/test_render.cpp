@@ -386,3 +386,43 @@ TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform an
         CHECK(z2 / n > 0.6);
     }
 }
+
+TEST_CASE("Every built-in scene renders a few samples without NaN or Inf", "[render]") {
+    for (const auto& b : builtin_scenes()) {
+        auto d = make_builtin_scene(b.name);
+        REQUIRE(d);
+        INFO(b.name);
+        FilmSnapshot s = render(*d, 12, 12, 2);
+        REQUIRE(s.min_spp == 2);
+    }
+}
+
+TEST_CASE("A camera inside a closed fog volume sees through the fog from its first segment", "[render][media]") {
+    // An index-matched, purely absorbing box around the camera in front of a uniform
+    // environment of 1: every pixel sees exp(-sigma_a * distance to the box's wall).
+    SceneDesc d;
+    MaterialDesc m;
+    m.name = "absorbing air";
+    m.base_color = Vec3(1.0f);
+    m.transmission = 1.0f;
+    m.thickness = 1.0f;
+    m.roughness = 0.0f;
+    m.ior = 1.0f;
+    m.attenuation_color = Vec3(std::exp(-0.5f));
+    m.attenuation_distance = 1.0f;  // sigma_a = 0.5
+    ObjectDesc o;
+    o.shape = ShapeKind::Box;
+    o.material = d.add_material(m);
+    o.transform = scale_matrix(Vec3d(2.0));
+    d.add_object(o);
+    CameraDesc c;
+    c.position = {0, 0, 0};
+    c.target = {0, 0, -1};
+    c.vfov_deg = 10;
+    d.add_camera(c);
+    d.background.color = Vec3(1.0f);
+    FilmSnapshot s = render(d, 8, 8, 4);
+    // The centre pixels look at the wall at z = -2: transmittance exp(-0.5 * 2).
+    const Vec3 centre = s.pixel(4, 4);
+    CHECK(centre.x == Approx(std::exp(-1.0f)).epsilon(0.01));
+}

@@ -63,3 +63,55 @@ TEST_CASE("Cornell box at 4096 spp has no invalid samples and agrees with an ind
     CHECK(z2 / n > 0.8);
     CHECK(z2 / n < 1.25);
 }
+
+namespace {
+FilmSnapshot render_builtin(const SceneDesc& d, const std::shared_ptr<const RenderScene>& scene, int size,
+                            uint64_t spp, uint64_t seed, bool all_effects) {
+    RenderSettings rs;
+    rs.width = rs.height = size;
+    rs.spp = spp;
+    rs.seed = seed;
+    rs.integrator.all_effects_kernel = all_effects;
+    Camera cam(d.cameras.at(0), size, size);
+    RenderSession s(scene, cam, rs);
+    s.run();
+    REQUIRE(s.progress().invalid_samples == 0);
+    return s.snapshot();
+}
+}  // namespace
+
+TEST_CASE("Specialized and all-effects kernels agree statistically on every built-in scene", "[slow][render][kernel]") {
+    for (const auto& b : builtin_scenes()) {
+        auto d = make_builtin_scene(b.name);
+        REQUIRE(d);
+        Diagnostics diag;
+        auto scene = RenderScene::bake(*d, {}, diag);
+        // Blocks of 4x4 pixels: z^2 of the block-mean luminance difference over the variance.
+        const int size = 32, blk = 4;
+        FilmSnapshot a = render_builtin(*d, scene, size, 64, 1, false);
+        FilmSnapshot c = render_builtin(*d, scene, size, 64, 2, true);
+        double z2 = 0;
+        int n = 0;
+        for (int by = 0; by < size; by += blk)
+            for (int bx = 0; bx < size; bx += blk) {
+                double da = 0, dc = 0, va = 0, vc = 0;
+                for (int y = by; y < by + blk; ++y)
+                    for (int x = bx; x < bx + blk; ++x) {
+                        size_t i = static_cast<size_t>(y * size + x);
+                        auto lum = [&](const FilmSnapshot& f) {
+                            return 0.2126 * double(f.rgb[3 * i]) + 0.7152 * double(f.rgb[3 * i + 1]) +
+                                   0.0722 * double(f.rgb[3 * i + 2]);
+                        };
+                        da += lum(a);
+                        dc += lum(c);
+                        va += double(a.variance[i]);
+                        vc += double(c.variance[i]);
+                    }
+                if (va + vc <= 1e-12) continue;
+                z2 += (da - dc) * (da - dc) / (va + vc);
+                ++n;
+            }
+        INFO(b.name << ": mean z^2 " << (n ? z2 / n : 0.0) << " over " << n << " blocks");
+        if (n > 0) CHECK(z2 / n < 2.0);
+    }
+}
