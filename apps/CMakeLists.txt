@@ -3,8 +3,13 @@ add_executable(ptcr
   ptcr/cli_common.cpp
   ptcr/cmd_render.cpp
   ptcr/cmd_info.cpp
+  ptcr/cmd_view.cpp
   ptcr/progress.cpp
 )
 target_link_libraries(ptcr PRIVATE ptcr_renderer CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
 target_compile_definitions(ptcr PRIVATE PTCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(ptcr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(PTCR_HAVE_VIEWER)
+  target_link_libraries(ptcr PRIVATE ptcr_ui)
+  target_compile_definitions(ptcr PRIVATE PTCR_HAVE_VIEWER=1)
+endif()

@@ -9,6 +9,7 @@ std::optional<ToneMap> parse_tonemap(const std::string& name) {
     if (name == "reinhard") return ToneMap::Reinhard;
     if (name == "aces") return ToneMap::AcesFitted;
     if (name == "neutral" || name == "pbr-neutral") return ToneMap::PbrNeutral;
+    if (name == "agx") return ToneMap::Agx;
     return std::nullopt;
 }
 
@@ -18,6 +19,7 @@ const char* tonemap_name(ToneMap t) {
         case ToneMap::Reinhard: return "reinhard";
         case ToneMap::AcesFitted: return "aces";
         case ToneMap::PbrNeutral: return "neutral";
+        case ToneMap::Agx: return "agx";
     }
     return "none";
 }
@@ -52,6 +54,26 @@ Vec3 aces_fitted(Vec3 c) {
     return out * c;
 }
 
+// AgX (Troy Sobotka) as the minimal polynomial fit by Benjamin Wrensch: inset matrix, log2
+// encoding over [-12.47, 4.03] EV, a sigmoid polynomial, outset matrix, gamma 2.2 decode.
+Vec3 agx(Vec3 c) {
+    const glm::mat3 inset(0.842479062253094f, 0.0423282422610123f, 0.0423756549057051f,
+                          0.0784335999999992f, 0.878468636469772f, 0.0784336f,
+                          0.0792237451477643f, 0.0791661274605434f, 0.879142973793104f);
+    const glm::mat3 outset(1.19687900512017f, -0.0528968517574562f, -0.0529716355144438f,
+                           -0.0980208811401368f, 1.15190312990417f, -0.0980434501171241f,
+                           -0.0990297440797205f, -0.0989611768448433f, 1.15107367264116f);
+    const float min_ev = -12.47393f, max_ev = 4.026069f;
+    c = inset * c;
+    for (int k = 0; k < 3; ++k)
+        c[k] = (glm::clamp(std::log2(std::max(c[k], 1e-10f)), min_ev, max_ev) - min_ev) / (max_ev - min_ev);
+    Vec3 x2 = c * c, x4 = x2 * x2;
+    c = 15.5f * x4 * x2 - 40.14f * x4 * c + 31.96f * x4 - 6.868f * x2 * c + 0.4298f * x2 + 0.1191f * c - 0.00232f;
+    c = outset * c;
+    for (int k = 0; k < 3; ++k) c[k] = std::pow(std::max(c[k], 0.0f), 2.2f);
+    return c;
+}
+
 }  // namespace
 
 Vec3 apply_tonemap(const Vec3& radiance, float exposure_ev, ToneMap op) {
@@ -61,6 +83,7 @@ Vec3 apply_tonemap(const Vec3& radiance, float exposure_ev, ToneMap op) {
         case ToneMap::Reinhard: c = c / (Vec3(1.0f) + c); break;
         case ToneMap::AcesFitted: c = aces_fitted(c); break;
         case ToneMap::PbrNeutral: c = pbr_neutral(c); break;
+        case ToneMap::Agx: c = agx(c); break;
     }
     return glm::clamp(c, Vec3(0.0f), Vec3(1.0f));
 }

@@ -9,7 +9,7 @@
 
 namespace ptcr {
 
-enum class ToneMap { None, Reinhard, AcesFitted, PbrNeutral };
+enum class ToneMap { None, Reinhard, AcesFitted, PbrNeutral, Agx };
 
 std::optional<ToneMap> parse_tonemap(const std::string& name);
 const char* tonemap_name(ToneMap t);

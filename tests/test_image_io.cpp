@@ -85,7 +85,7 @@ TEST_CASE("PNG applies exposure, tone mapping and the sRGB curve", "[image]") {
 }
 
 TEST_CASE("Tone mapping operators are monotonic, bounded and keep black black", "[image]") {
-    for (ToneMap t : {ToneMap::None, ToneMap::Reinhard, ToneMap::AcesFitted, ToneMap::PbrNeutral}) {
+    for (ToneMap t : {ToneMap::None, ToneMap::Reinhard, ToneMap::AcesFitted, ToneMap::PbrNeutral, ToneMap::Agx}) {
         REQUIRE(max_component(apply_tonemap(Vec3(0.0f), 0.0f, t)) < 1e-3f);
         float prev = -1.0f;
         for (float v = 0.0f; v < 100.0f; v = v * 1.3f + 0.01f) {

@@ -41,7 +41,7 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--stats", o.stats, "Write render statistics as JSON to this file");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
     cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
-    cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default)");
+    cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default), agx");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
 }
 
@@ -59,7 +59,7 @@ int run_render(const RenderOptions& o) {
     if (o.max_bounces < -1 || o.max_bounces > 100000) return usage("--max-bounces must be between 0 and 100000");
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return usage("--exposure must be between -100 and 100 EV");
     auto tonemap = parse_tonemap(o.tonemap);
-    if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral");
+    if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral, agx");
     std::optional<Vec3> background;
     if (!o.background.empty()) {
         background = parse_rgb(o.background);

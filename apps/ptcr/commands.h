@@ -36,4 +36,15 @@ int run_info(const InfoOptions& opt);
 
 int run_scenes();
 
+struct ViewOptions {
+    std::string scene;
+    double exit_after = 0.0;
+    std::string screenshot;
+    int width = 1280, height = 800;
+    int threads = 0;
+    bool quiet = false;
+};
+void add_view_command(CLI::App& app, ViewOptions& opt);
+int run_view(const ViewOptions& opt);
+
 }  // namespace ptcr::cli

@@ -1,4 +1,4 @@
-// ptcr: the command-line entry point (render, info, scenes).
+// ptcr: the command-line entry point (view, render, info, scenes). No command opens the viewer.
 #include <cstdio>
 
 #include "commands.h"
@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     InfoOptions info_opt;
     add_info_command(app, info_opt);
     CLI::App* scenes = app.add_subcommand("scenes", "List the built-in scenes, one per line");
+    ViewOptions view_opt;
+    add_view_command(app, view_opt);
 
     try {
         app.parse(argc, argv);
@@ -27,11 +29,9 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("render")) return run_render(render_opt);
         if (app.got_subcommand("info")) return run_info(info_opt);
         if (scenes->parsed()) return run_scenes();
+        return run_view(view_opt);  // no command: the viewer on builtin:cornell
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return kExitFailure;
     }
-    // No subcommand: the viewer does not exist yet; explain what there is.
-    std::fprintf(stderr, "%s", app.help().c_str());
-    return kExitUsage;
 }

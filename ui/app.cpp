@@ -1,0 +1,294 @@
+#include "ui/app.h"
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "engine/editor/manipulate.h"
+#include "ui/screenshot.h"
+
+namespace ptcr::ui {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+App* app_of(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
+
+bool same_camera(const CameraDesc& a, const CameraDesc& b) {
+    return a.position == b.position && a.target == b.target && a.up == b.up && a.vfov_deg == b.vfov_deg &&
+           a.fstop == b.fstop && a.focus_distance == b.focus_distance &&
+           a.aperture_radius == b.aperture_radius;
+}
+}  // namespace
+
+void FrameTimes::add(float work, float frame) {
+    work_ms.push_back(work);
+    frame_ms.push_back(frame);
+    while (work_ms.size() > 240) work_ms.pop_front();
+    while (frame_ms.size() > 240) frame_ms.pop_front();
+}
+float FrameTimes::mean(const std::deque<float>& v) const {
+    if (v.empty()) return 0.0f;
+    float s = 0.0f;
+    for (float x : v) s += x;
+    return s / static_cast<float>(v.size());
+}
+float FrameTimes::max(const std::deque<float>& v) const {
+    float m = 0.0f;
+    for (float x : v) m = std::max(m, x);
+    return m;
+}
+
+App::App(const ViewerOptions& opt) : opt_(opt) { rs_.threads = opt.threads; }
+
+App::~App() {
+    if (window_) {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+        display_.reset();  // GL objects go while the context exists
+        glfwDestroyWindow(window_);
+    }
+    glfwTerminate();
+}
+
+bool App::init(std::string* error) {
+    glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
+    if (!glfwInit()) {
+        *error = "cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run)";
+        return false;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    window_ = glfwCreateWindow(opt_.width, opt_.height, "PTCR", nullptr, nullptr);
+    if (!window_) {
+        *error = "cannot create an OpenGL 3.3 core window";
+        return false;
+    }
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(0);  // the frame-rate cap paces the loop
+    glfwSetWindowUserPointer(window_, this);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini left in the working directory
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 4.0f;
+    ImGui::GetStyle().Colors[ImGuiCol_WindowBg].w = 0.88f;
+    ImGui_ImplGlfw_InitForOpenGL(window_, true);  // installs its callbacks, chaining ours
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
+        ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+        if (!ImGui::GetIO().WantCaptureMouse) app_of(w)->on_scroll(dy);
+    });
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int n, const char** paths) { app_of(w)->on_drop(n, paths); });
+
+    display_ = std::make_unique<GlDisplay>();
+    if (!display_->init(error)) return false;
+
+    // The first scene is loaded synchronously: there is nothing to show before it.
+    LoadResult r = load_scene(opt_.scene);
+    for (const Diagnostic& d : r.diagnostics.all())
+        if (d.severity != Severity::Info) std::fprintf(stderr, "%s\n", format_diagnostic(d).c_str());
+    if (!r.scene) {
+        *error = opt_.scene + ": cannot load the scene";
+        return false;
+    }
+    replace_document(std::move(*r.scene), opt_.scene.rfind("builtin:", 0) == 0 ? std::string() : opt_.scene);
+    return true;
+}
+
+void App::replace_document(SceneDesc scene, const std::string& path) {
+    const std::string title = "PTCR - " + (path.empty() ? scene.name : path);
+    doc_ = std::make_unique<Document>(std::move(scene), path);
+    ++doc_generation_;
+    seen_version_ = ~uint64_t(0);
+    // The viewer camera: the scene's first camera, or one framing the scene.
+    if (!doc_->scene().cameras.empty()) {
+        cam_.reset(doc_->scene().cameras.front());
+    } else {
+        Aabb3d b = scene_world_bounds(doc_->scene());
+        cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0));
+    }
+    if (doc_->scene().settings.max_bounces > 0) rs_.integrator.max_bounces = doc_->scene().settings.max_bounces;
+    rs_.integrator.sampler = doc_->scene().settings.sampler;
+    if (window_) glfwSetWindowTitle(window_, title.c_str());
+}
+
+int App::run() {
+    std::string error;
+    if (!init(&error)) {
+        std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 1;
+    }
+    t_start_ = t_last_frame_ = Clock::now();
+    bool screenshot_taken = false;
+    while (!quit_) {
+        const auto t0 = Clock::now();
+        glfwPollEvents();
+        if (glfwWindowShouldClose(window_)) {
+            glfwSetWindowShouldClose(window_, GLFW_FALSE);
+            request_quit();
+        }
+        frame();
+        const double elapsed = std::chrono::duration<double>(Clock::now() - t_start_).count();
+        const bool exiting = opt_.exit_after > 0.0 && elapsed >= opt_.exit_after;
+        if (exiting && !opt_.screenshot.empty()) {
+            if (auto e = save_framebuffer_png(opt_.screenshot, fb_w_, fb_h_)) {
+                std::fprintf(stderr, "error: %s\n", e->c_str());
+                return 1;
+            }
+            screenshot_taken = true;
+        }
+        glfwSwapBuffers(window_);
+        const auto t1 = Clock::now();
+        if (exiting) break;
+        // Frame-rate cap: sleep away the rest of the frame.
+        if (fps_cap_ > 0) {
+            auto next = t0 + std::chrono::microseconds(1000000 / fps_cap_);
+            if (next > Clock::now()) std::this_thread::sleep_until(next);
+        }
+        const float work = std::chrono::duration<float, std::milli>(t1 - t0).count();
+        const float total = std::chrono::duration<float, std::milli>(Clock::now() - t_last_frame_).count();
+        t_last_frame_ = Clock::now();
+        times_.add(work, total);
+    }
+    if (!opt_.quiet) {
+        RenderStats s = ctrl_.stats();
+        std::printf("viewer: %zu frames timed, UI frame work %.2f ms mean, %.2f ms max; frame interval %.2f ms mean, %.2f ms max; %llu spp, %.2f Mrays/s\n",
+                    times_.work_ms.size(), double(times_.mean(times_.work_ms)), double(times_.max(times_.work_ms)),
+                    double(times_.mean(times_.frame_ms)), double(times_.max(times_.frame_ms)),
+                    static_cast<unsigned long long>(s.spp), s.mrays_per_s);
+        if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
+    }
+    return 0;
+}
+
+void App::frame() {
+    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+    glfwGetWindowSize(window_, &win_w_, &win_h_);
+    poll_load();
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+
+    const double now = std::chrono::duration<double>(Clock::now() - t_start_).count();
+    static_cast<void>(now);
+    if (!panels_.all_hidden) {
+        draw_menu();
+        if (panels_.render) panel_render();
+        if (panels_.stats) panel_stats();
+        if (panels_.camera) panel_camera();
+        if (panels_.display) panel_display();
+        if (panels_.scene) panel_scene();
+        if (panels_.help) panel_help();
+        panel_messages();
+    }
+    draw_modals();
+    handle_keys();
+    handle_mouse();
+    const double dt = std::chrono::duration<double>(Clock::now() - t_last_frame_).count();
+    if (fly_mode_) fly_step(dt);
+    sync_render();
+    draw_overlay();
+
+    glViewport(0, 0, fb_w_, fb_h_);
+    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    display_->draw(0, 0, fb_w_, fb_h_, disp_);
+    ImGui::Render();
+    glViewport(0, 0, fb_w_, fb_h_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+// Sends the current state to the render controller and picks up new images.
+void App::sync_render() {
+    if (doc_->version() != seen_version_) {
+        ChangeKind k = doc_->take_changes();
+        const bool first = seen_version_ == ~uint64_t(0);
+        seen_version_ = doc_->version();
+        if (first || has_any(k, ChangeKind::Materials | ChangeKind::Transforms | ChangeKind::Geometry |
+                                    ChangeKind::Lighting | ChangeKind::Settings))
+            ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), (doc_generation_ << 40) | seen_version_);
+    }
+    if (autofocus_) autofocus();
+    const CameraDesc c = cam_.camera();
+    if (!camera_sent_ || !same_camera(c, sent_camera_)) {
+        ctrl_.set_camera(c);
+        sent_camera_ = c;
+        camera_sent_ = true;
+    }
+    const float s = std::clamp(resolution_scale_, 0.05f, 2.0f);
+    ctrl_.set_resolution(std::max(1, static_cast<int>(std::lround(fb_w_ * s))),
+                         std::max(1, static_cast<int>(std::lround(fb_h_ * s))));
+    ctrl_.set_settings(rs_);
+    ctrl_.set_paused(paused_);
+
+    DisplayImage img = ctrl_.image();
+    if (img.film && img.serial != shown_serial_) {
+        display_->upload(*img.film);
+        shown_serial_ = img.serial;
+        shown_preview_ = img.preview;
+    }
+}
+
+// The selection outline: the selected object's world bounds projected to the screen.
+void App::draw_overlay() {
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    const int sel = doc_->selected();
+    if (show_outline_ && sel >= 0) {
+        Aabb3d b = object_world_bounds(doc_->scene(), sel);
+        if (!b.empty() && win_w_ > 0 && win_h_ > 0) {
+            ViewBasis v = view_basis(cam_.camera(), double(win_w_) / double(win_h_));
+            ImVec2 lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+            bool behind = false;
+            ImVec2 pts[8];
+            for (int i = 0; i < 8; ++i) {
+                Vec3d p = project(v, b.corner(i));
+                if (p.z <= 0.0) behind = true;
+                pts[i] = ImVec2(static_cast<float>((p.x + 1.0) * 0.5 * win_w_), static_cast<float>((1.0 - p.y) * 0.5 * win_h_));
+                lo = ImVec2(std::min(lo.x, pts[i].x), std::min(lo.y, pts[i].y));
+                hi = ImVec2(std::max(hi.x, pts[i].x), std::max(hi.y, pts[i].y));
+            }
+            if (!behind) {
+                const ImU32 col = IM_COL32(255, 170, 40, 230);
+                // The box's 12 edges, then its screen rectangle, lightly.
+                static const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                                 {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+                for (const auto& e : edges) dl->AddLine(pts[e[0]], pts[e[1]], col, 1.5f);
+                dl->AddRect(lo, hi, IM_COL32(255, 170, 40, 90), 0.0f, 0, 1.0f);
+                const std::string& name = doc_->scene().objects[static_cast<size_t>(sel)].name;
+                dl->AddText(ImVec2(lo.x, lo.y - 16.0f), col, name.c_str());
+            }
+        }
+    }
+    if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
+    if (fly_mode_)
+        dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 40.0f), IM_COL32(120, 220, 255, 230),
+                    "FLY: WASD move, Space/Ctrl up/down, Shift fast, arrows or RMB drag look, Tab exits");
+}
+
+void App::message(const std::string& text, bool error) {
+    messages_.emplace_back(text, error);
+    if (messages_.size() > 50) messages_.erase(messages_.begin());
+    std::fprintf(stderr, "%s%s\n", error ? "error: " : "", text.c_str());
+}
+
+int run_viewer(const ViewerOptions& options) {
+    App app(options);
+    return app.run();
+}
+
+}  // namespace ptcr::ui

@@ -1,0 +1,145 @@
+#pragma once
+// The viewer application: window, main loop, document, render controller, camera and panels.
+// Split over app.cpp (setup, frame loop, display), app_input.cpp (mouse, keyboard, picking,
+// dragging), app_menu.cpp (menu bar, dialogs, loading, saving, drops) and the panels_*.cpp.
+#include <chrono>
+#include <deque>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/editor/document.h"
+#include "engine/scene_loader.h"
+#include "renderer/image_io.h"
+#include "ui/camera_controller.h"
+#include "ui/file_dialog.h"
+#include "ui/gl_display.h"
+#include "ui/render_controller.h"
+#include "ui/viewer.h"
+
+struct GLFWwindow;
+
+namespace ptcr::ui {
+
+/// Frame timings of the UI thread (milliseconds).
+struct FrameTimes {
+    std::deque<float> work_ms;   ///< CPU time of a frame before the swap, excluding the cap's sleep
+    std::deque<float> frame_ms;  ///< time between frames
+    void add(float work, float frame);
+    float mean(const std::deque<float>& v) const;
+    float max(const std::deque<float>& v) const;
+};
+
+struct Panels {
+    bool render = true, camera = true, display = true, stats = true, scene = true;
+    bool help = false;
+    bool all_hidden = false;  ///< F1
+};
+
+/// A background load (scene or environment map).
+struct LoadJob {
+    enum class Mode { Replace, Import, Environment };
+    Mode mode = Mode::Replace;
+    std::string path;
+    std::future<LoadResult> scene;
+    std::future<ImageLoadResult> image;
+};
+
+class App {
+public:
+    explicit App(const ViewerOptions& opt);
+    ~App();
+    int run();
+
+    // Input callbacks (app_input.cpp).
+    void on_scroll(double dy);
+    void on_drop(int count, const char** paths);
+
+private:
+    bool init(std::string* error);
+    void frame();
+    void sync_render();
+    void draw_overlay();
+
+    // app_input.cpp
+    void handle_mouse();
+    void handle_keys();
+    void fly_step(double dt);
+    std::optional<SurfaceInteraction> pick(double px, double py, Ray* ray_out = nullptr) const;
+    void frame_selection();
+    void autofocus();
+
+    // app_menu.cpp
+    void draw_menu();
+    void draw_modals();
+    void start_load(const std::string& path, LoadJob::Mode mode);
+    void poll_load();
+    void replace_document(SceneDesc scene, const std::string& path);
+    void save_as(const std::string& path);
+    void screenshot_render();
+    void request_quit();
+
+    // panels_render.cpp / panels_view.cpp
+    void panel_render();
+    void panel_stats();
+    void panel_camera();
+    void panel_display();
+    void panel_help();
+    void panel_scene();
+    void panel_messages();
+
+    void message(const std::string& text, bool error = false);
+
+    ViewerOptions opt_;
+    GLFWwindow* window_ = nullptr;
+    std::unique_ptr<Document> doc_;
+    RenderController ctrl_;
+    CameraController cam_;
+    std::unique_ptr<GlDisplay> display_;
+    DisplaySettings disp_;
+    ViewRenderSettings rs_;
+    float resolution_scale_ = 1.0f;
+    bool paused_ = false;
+    int fps_cap_ = 60;
+    bool autofocus_ = false;
+    bool fly_mode_ = false;
+    bool fly_collide_ = true;
+    bool show_outline_ = true;
+    Panels panels_;
+
+    uint64_t seen_version_ = ~uint64_t(0);
+    uint64_t doc_generation_ = 0;  ///< documents opened so far: keeps scene versions unique
+    uint64_t shown_serial_ = 0;
+    bool shown_preview_ = false;
+    CameraDesc sent_camera_;
+    bool camera_sent_ = false;
+    int fb_w_ = 0, fb_h_ = 0, win_w_ = 0, win_h_ = 0;
+    FrameTimes times_;
+    std::chrono::steady_clock::time_point t_start_, t_last_frame_;
+
+    // Mouse state.
+    enum class Drag { None, Pending, Orbit, Pan, Move, Look };
+    Drag drag_ = Drag::None;
+    int drag_button_ = -1;
+    double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
+    Mat4d drag_start_transform_{1.0};
+    Vec3d drag_pivot_{0.0};
+    bool drag_moved_object_ = false;
+    double scroll_ = 0.0;
+
+    // Files and dialogs.
+    std::optional<LoadJob> load_;
+    std::vector<std::string> pending_drops_;
+    bool ask_drop_mode_ = false;
+    FileDialog file_dialog_;
+    enum class DialogPurpose { None, Open, Import, SaveAs, Environment };
+    DialogPurpose dialog_purpose_ = DialogPurpose::None;
+    bool ask_quit_ = false;
+    bool quit_ = false;
+    std::vector<std::pair<std::string, bool>> messages_;  ///< text, is_error
+    std::string last_screenshot_;
+};
+
+}  // namespace ptcr::ui

@@ -1,0 +1,237 @@
+// The main menu bar, modal dialogs (unsaved changes, drop: add or replace), background loading
+// of scenes and environment maps, saving and screenshots.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "ui/app.h"
+#include "ui/screenshot.h"
+
+namespace ptcr::ui {
+
+namespace {
+const std::vector<std::string> kSceneExts = {".gltf", ".glb", ".obj", ".json", ".scn"};
+const std::vector<std::string> kEnvExts = {".hdr", ".exr"};
+
+std::string lower_ext(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+bool has_ext(const std::vector<std::string>& exts, const std::string& path) {
+    return std::find(exts.begin(), exts.end(), lower_ext(path)) != exts.end();
+}
+}  // namespace
+
+void App::draw_menu() {
+    if (!ImGui::BeginMainMenuBar()) return;
+    if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("Open...", "Ctrl+O")) {
+            dialog_purpose_ = DialogPurpose::Open;
+            file_dialog_.open("Open scene", kSceneExts, false, doc_->path());
+        }
+        if (ImGui::MenuItem("Save", "Ctrl+S", false, !doc_->path().empty())) save_as(doc_->path());
+        if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) {
+            dialog_purpose_ = DialogPurpose::SaveAs;
+            file_dialog_.open("Save scene as", {".json"}, true, doc_->path().empty() ? "scene.json" : doc_->path());
+        }
+        if (ImGui::MenuItem("Import (add to scene)...")) {
+            dialog_purpose_ = DialogPurpose::Import;
+            file_dialog_.open("Import into the scene", kSceneExts, false, doc_->path());
+        }
+        if (ImGui::MenuItem("Environment map...")) {
+            dialog_purpose_ = DialogPurpose::Environment;
+            file_dialog_.open("Environment map", kEnvExts, false, doc_->path());
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Screenshot (PNG + EXR)", "F12")) screenshot_render();
+        ImGui::Separator();
+        if (ImGui::MenuItem("Quit", "Esc")) request_quit();
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+        const std::string u = "Undo " + doc_->undo_label(), r = "Redo " + doc_->redo_label();
+        if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc_->can_undo())) doc_->undo();
+        if (ImGui::MenuItem(r.c_str(), "Ctrl+Y", false, doc_->can_redo())) doc_->redo();
+        ImGui::Separator();
+        const bool sel = doc_->selected() >= 0;
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, sel)) doc_->duplicate_object(doc_->selected());
+        if (ImGui::MenuItem("Delete", "Del", false, sel)) doc_->delete_object(doc_->selected());
+        if (ImGui::MenuItem("Frame selection", "F")) frame_selection();
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        ImGui::MenuItem("Render settings", nullptr, &panels_.render);
+        ImGui::MenuItem("Camera", nullptr, &panels_.camera);
+        ImGui::MenuItem("Display", nullptr, &panels_.display);
+        ImGui::MenuItem("Statistics", nullptr, &panels_.stats);
+        ImGui::MenuItem("Scene", nullptr, &panels_.scene);
+        ImGui::MenuItem("Controls", nullptr, &panels_.help);
+        ImGui::MenuItem("Selection outline", nullptr, &show_outline_);
+        ImGui::Separator();
+        if (ImGui::MenuItem("Hide all panels", "F1")) panels_.all_hidden = true;
+        if (ImGui::MenuItem("Fly mode", "Tab", fly_mode_)) fly_mode_ = !fly_mode_;
+        ImGui::EndMenu();
+    }
+    RenderStats s = ctrl_.stats();
+    ImGui::SameLine(ImGui::GetWindowWidth() - 420);
+    ImGui::TextDisabled("%s%s  %llu spp  %.1f fps", doc_->dirty() ? "* " : "",
+                        s.baking ? "baking..." : (s.paused ? "paused" : (s.finished ? "done" : "rendering")),
+                        static_cast<unsigned long long>(s.spp),
+                        double(1000.0f / std::max(1e-3f, times_.mean(times_.frame_ms))));
+    ImGui::EndMainMenuBar();
+}
+
+void App::draw_modals() {
+    if (auto path = file_dialog_.draw()) {
+        switch (dialog_purpose_) {
+            case DialogPurpose::Open: start_load(*path, LoadJob::Mode::Replace); break;
+            case DialogPurpose::Import: start_load(*path, LoadJob::Mode::Import); break;
+            case DialogPurpose::Environment: start_load(*path, LoadJob::Mode::Environment); break;
+            case DialogPurpose::SaveAs: save_as(*path); break;
+            case DialogPurpose::None: break;
+        }
+        dialog_purpose_ = DialogPurpose::None;
+    }
+    if (ask_quit_) {
+        ImGui::OpenPopup("Unsaved changes");
+        ask_quit_ = false;
+    }
+    if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("The scene has unsaved changes. Quit anyway?");
+        if (ImGui::Button("Quit without saving")) quit_ = true;
+        ImGui::SameLine();
+        if (!doc_->path().empty() && ImGui::Button("Save and quit")) {
+            save_as(doc_->path());
+            if (!doc_->dirty()) quit_ = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+    }
+    if (ask_drop_mode_) {
+        ImGui::OpenPopup("Dropped scene");
+        ask_drop_mode_ = false;
+    }
+    if (ImGui::BeginPopupModal("Dropped scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("%s", pending_drops_.empty() ? "" : pending_drops_.front().c_str());
+        ImGui::Text("Add it to the current scene, or replace the scene?");
+        bool done = false;
+        if (ImGui::Button("Add to scene")) {
+            start_load(pending_drops_.front(), LoadJob::Mode::Import);
+            done = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Replace")) {
+            start_load(pending_drops_.front(), LoadJob::Mode::Replace);
+            done = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) done = true;
+        if (done) {
+            pending_drops_.clear();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+}
+
+void App::request_quit() {
+    if (doc_ && doc_->dirty()) ask_quit_ = true;
+    else quit_ = true;
+}
+
+void App::on_drop(int count, const char** paths) {
+    for (int i = 0; i < count; ++i) {
+        std::string p = paths[i];
+        if (has_ext(kEnvExts, p)) {
+            start_load(p, LoadJob::Mode::Environment);
+        } else if (has_ext(kSceneExts, p)) {
+            pending_drops_ = {p};
+            ask_drop_mode_ = true;
+        } else {
+            message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr)", true);
+        }
+    }
+}
+
+void App::start_load(const std::string& path, LoadJob::Mode mode) {
+    if (load_) {
+        message("still loading " + load_->path + "; try again when it is done", true);
+        return;
+    }
+    LoadJob job;
+    job.mode = mode;
+    job.path = path;
+    if (mode == LoadJob::Mode::Environment)
+        job.image = std::async(std::launch::async, [path] { return load_image_file(path); });
+    else
+        job.scene = std::async(std::launch::async, [path] { return load_scene(path); });
+    load_ = std::move(job);
+    message("loading " + path + " ...");
+}
+
+// Picks up a finished background load. A failed load leaves the current scene untouched.
+void App::poll_load() {
+    if (!load_) return;
+    auto ready = [](auto& f) { return f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; };
+    if (load_->mode == LoadJob::Mode::Environment) {
+        if (!ready(load_->image)) return;
+        ImageLoadResult r = load_->image.get();
+        if (!r.image) {
+            message(load_->path + ": " + r.error, true);
+        } else {
+            doc_->begin_edit("Environment map");
+            SceneDesc& s = doc_->scene_for_edit();
+            r.image->name = load_->path;
+            s.background.kind = BackgroundDesc::Kind::Map;
+            s.background.image = s.add_image(std::move(*r.image));
+            s.background.path = load_->path;
+            if (s.background.color == Vec3(0.0f)) s.background.color = Vec3(1.0f);
+            doc_->end_edit(ChangeKind::Lighting);
+            message("environment map " + load_->path);
+        }
+        load_.reset();
+        return;
+    }
+    if (!ready(load_->scene)) return;
+    LoadResult r = load_->scene.get();
+    for (const Diagnostic& d : r.diagnostics.all())
+        if (d.severity != Severity::Info) message(format_diagnostic(d), d.severity == Severity::Error);
+    if (!r.scene) {
+        message(load_->path + ": not loaded; the current scene is unchanged", true);
+    } else if (load_->mode == LoadJob::Mode::Import) {
+        auto added = doc_->import_scene(std::move(*r.scene));
+        message("imported " + std::to_string(added.size()) + " objects from " + load_->path);
+    } else {
+        replace_document(std::move(*r.scene), load_->path);
+        message("opened " + load_->path);
+    }
+    load_.reset();
+}
+
+void App::save_as(const std::string& path) {
+    Diagnostics diag;
+    const bool ok = doc_->save(path, diag);
+    for (const Diagnostic& d : diag.all()) message(format_diagnostic(d), d.severity == Severity::Error);
+    if (ok) {
+        message("saved " + path);
+        glfwSetWindowTitle(window_, ("PTCR - " + path).c_str());
+    }
+}
+
+void App::screenshot_render() {
+    DisplayImage img = ctrl_.image();
+    if (!img.film) {
+        message("nothing rendered yet", true);
+        return;
+    }
+    std::string written;
+    if (auto e = save_render(*img.film, disp_, ".", &written)) message(*e, true);
+    else message("screenshot: " + written);
+}
+
+}  // namespace ptcr::ui

@@ -1,0 +1,121 @@
+#include "ui/gl_display.h"
+
+#include <epoxy/gl.h>
+
+#include <string>
+
+#include "ui/shaders.h"
+
+namespace ptcr::ui {
+
+namespace {
+
+GLuint compile(GLenum kind, const char* src, std::string* error) {
+    GLuint s = glCreateShader(kind);
+    glShaderSource(s, 1, &src, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        glGetShaderInfoLog(s, sizeof log, nullptr, log);
+        if (error) *error = std::string(kind == GL_VERTEX_SHADER ? "display.vert: " : "display.frag: ") + log;
+        glDeleteShader(s);
+        return 0;
+    }
+    return s;
+}
+
+}  // namespace
+
+int tonemap_shader_code(ToneMap t) {
+    switch (t) {
+        case ToneMap::None: return 0;
+        case ToneMap::Reinhard: return 1;
+        case ToneMap::AcesFitted: return 2;
+        case ToneMap::PbrNeutral: return 3;
+        case ToneMap::Agx: return 4;
+    }
+    return 0;
+}
+
+GlDisplay::~GlDisplay() {
+    if (texture_) glDeleteTextures(1, &texture_);
+    if (vao_) glDeleteVertexArrays(1, &vao_);
+    if (program_) glDeleteProgram(program_);
+}
+
+bool GlDisplay::init(std::string* error) {
+    GLuint vs = compile(GL_VERTEX_SHADER, shaders::k_display_vert, error);
+    if (!vs) return false;
+    GLuint fs = compile(GL_FRAGMENT_SHADER, shaders::k_display_frag, error);
+    if (!fs) {
+        glDeleteShader(vs);
+        return false;
+    }
+    program_ = glCreateProgram();
+    glAttachShader(program_, vs);
+    glAttachShader(program_, fs);
+    glLinkProgram(program_);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        glGetProgramInfoLog(program_, sizeof log, nullptr, log);
+        if (error) *error = std::string("display shader link: ") + log;
+        return false;
+    }
+    loc_film_ = glGetUniformLocation(program_, "u_film");
+    loc_exposure_ = glGetUniformLocation(program_, "u_exposure");
+    loc_tonemap_ = glGetUniformLocation(program_, "u_tonemap");
+    loc_dither_ = glGetUniformLocation(program_, "u_dither");
+    loc_size_ = glGetUniformLocation(program_, "u_film_size");
+    glGenVertexArrays(1, &vao_);
+    glGenTextures(1, &texture_);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return true;
+}
+
+void GlDisplay::upload(const FilmSnapshot& film) {
+    if (film.width <= 0 || film.height <= 0 || film.rgb.size() < 3u * film.width * film.height) return;
+    upload(film.width, film.height, film.rgb.data());
+}
+
+void GlDisplay::upload(int width, int height, const float* rgb) {
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    if (width != tex_w_ || height != tex_h_) {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, width, height, 0, GL_RGB, GL_FLOAT, rgb);
+        tex_w_ = width;
+        tex_h_ = height;
+    } else {
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGB, GL_FLOAT, rgb);
+    }
+}
+
+void GlDisplay::draw(int x, int y, int w, int h, const DisplaySettings& display) const {
+    if (!has_image() || w <= 0 || h <= 0) return;
+    glViewport(x, y, w, h);
+    glDisable(GL_BLEND);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(program_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glUniform1i(loc_film_, 0);
+    glUniform1f(loc_exposure_, display.exposure_ev);
+    glUniform1i(loc_tonemap_, tonemap_shader_code(display.tonemap));
+    glUniform1i(loc_dither_, display.dither ? 1 : 0);
+    glUniform2f(loc_size_, static_cast<float>(tex_w_), static_cast<float>(tex_h_));
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glUseProgram(0);
+}
+
+}  // namespace ptcr::ui

@@ -1,0 +1,40 @@
+#pragma once
+// Shows the float film in the window: uploads it as an RGB32F texture and draws it through the
+// display shader (shaders/display.frag: exposure, tone mapping, sRGB, dither). Display settings
+// are uniforms only: changing them never touches the render.
+#include <cstdint>
+
+#include "renderer/film.h"
+#include "renderer/image_io.h"
+
+namespace ptcr::ui {
+
+class GlDisplay {
+public:
+    GlDisplay() = default;
+    ~GlDisplay();
+    GlDisplay(const GlDisplay&) = delete;
+    GlDisplay& operator=(const GlDisplay&) = delete;
+
+    /// Compiles the shaders (needs a current GL 3.3 context). Returns false and fills `error`.
+    bool init(std::string* error);
+    /// Uploads a film (any size; reallocates the texture when the size changes).
+    void upload(const FilmSnapshot& film);
+    /// Uploads raw RGB floats (tests).
+    void upload(int width, int height, const float* rgb);
+    /// Draws the film stretched over the viewport (x, y, w, h in framebuffer pixels).
+    void draw(int x, int y, int w, int h, const DisplaySettings& display) const;
+    bool has_image() const { return tex_w_ > 0; }
+    int image_width() const { return tex_w_; }
+    int image_height() const { return tex_h_; }
+
+private:
+    unsigned program_ = 0, vao_ = 0, texture_ = 0;
+    int tex_w_ = 0, tex_h_ = 0;
+    int loc_film_ = -1, loc_exposure_ = -1, loc_tonemap_ = -1, loc_dither_ = -1, loc_size_ = -1;
+};
+
+/// The shader's integer code of a tone mapping operator.
+int tonemap_shader_code(ToneMap t);
+
+}  // namespace ptcr::ui

@@ -1,0 +1,123 @@
+#pragma once
+// Render control for the viewer, free of GL: it owns a worker thread that turns the latest
+// requested state (scene version, camera, resolution, settings) into images. A new scene
+// version is baked on the worker while the old image stays on screen; any change cancels the
+// running session, renders a low-resolution preview at once, then refines at full resolution.
+// The UI thread only posts requests and picks up finished snapshots: it never waits for a
+// bake or a render pass.
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/diagnostics.h"
+#include "engine/scene_desc.h"
+#include "renderer/film.h"
+#include "renderer/integrator.h"
+#include "renderer/render_scene.h"
+
+namespace ptcr::ui {
+
+/// What the render panel edits. Changing any of these restarts rendering (use_bvh re-bakes).
+struct ViewRenderSettings {
+    uint32_t max_pass_spp = 16;   ///< samples per pass (passes grow 1, 2, 4... up to this)
+    uint64_t max_spp = 0;         ///< stop at this many samples per pixel; 0 = no limit
+    double max_seconds = 0.0;     ///< stop after this long; 0 = no limit
+    int threads = 0;              ///< 0 = all cores
+    IntegratorSettings integrator;
+    bool use_bvh = true;
+    uint64_t seed = 0;
+    int preview_divisor = 8;      ///< the preview renders at 1/N resolution
+    uint64_t preview_spp = 2;
+    bool operator==(const ViewRenderSettings& o) const;
+};
+
+/// The image on screen: the newest completed pass of the current (or last) render.
+struct DisplayImage {
+    std::shared_ptr<const FilmSnapshot> film;  ///< may be smaller than the view (preview)
+    uint64_t serial = 0;          ///< changes whenever a new snapshot is published
+    bool preview = false;         ///< a low-resolution preview stage
+    uint64_t scene_version = 0;   ///< the scene version it shows
+};
+
+struct RenderStats {
+    uint64_t spp = 0;              ///< samples per pixel of the shown image
+    uint64_t passes = 0;
+    double seconds = 0.0;          ///< elapsed time of the full-resolution stage
+    double mrays_per_s = 0.0;
+    uint64_t invalid_samples = 0;
+    double relative_error = 0.0;   ///< RMS standard error of the mean / mean luminance
+    double first_image_ms = 0.0;   ///< from the last restart to the first image shown
+    double last_bake_seconds = 0.0;
+    bool baking = false;
+    bool rendering = false;        ///< a session is running
+    bool finished = false;         ///< reached its spp or time limit
+    bool paused = false;
+    int width = 0, height = 0;     ///< full-resolution size
+    uint64_t restarts = 0;
+};
+
+class RenderController {
+public:
+    RenderController();
+    ~RenderController();
+    RenderController(const RenderController&) = delete;
+    RenderController& operator=(const RenderController&) = delete;
+
+    /// A new scene (by version: the same version is not baked again).
+    void set_scene(std::shared_ptr<const SceneDesc> scene, uint64_t version);
+    void set_camera(const CameraDesc& camera);
+    void set_resolution(int width, int height);
+    void set_settings(const ViewRenderSettings& settings);
+    /// Pausing cancels the session and keeps its image; resuming starts the render again.
+    void set_paused(bool paused);
+
+    DisplayImage image() const;
+    RenderStats stats() const;
+    /// The most recently baked scene (for picking), and the version it was baked from.
+    std::shared_ptr<const RenderScene> baked_scene(uint64_t* version = nullptr) const;
+    /// Diagnostics of the last bake (warnings, or the errors that kept the old scene).
+    Diagnostics bake_diagnostics() const;
+    /// True when the controller has nothing left to do for the current request (bake done,
+    /// full-resolution session finished or paused). For tests and --exit-after.
+    bool idle() const;
+
+private:
+    struct Request {
+        std::shared_ptr<const SceneDesc> scene;
+        uint64_t scene_version = 0;
+        CameraDesc camera;
+        int width = 0, height = 0;
+        ViewRenderSettings settings;
+        bool paused = false;
+        uint64_t serial = 0;  ///< bumped on every change
+    };
+
+    void post(const std::function<void(Request&)>& change);
+    void worker_loop();
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    Request request_;
+    bool quit_ = false;
+
+    // Published by the worker, read by the UI (under mutex_).
+    DisplayImage image_;
+    RenderStats stats_;
+    std::shared_ptr<const RenderScene> baked_;
+    uint64_t baked_version_ = 0;
+    Diagnostics bake_diag_;
+    bool idle_ = false;
+
+    std::thread thread_;
+};
+
+/// Relative standard error of a film: sqrt(mean variance of the mean) / mean luminance.
+double relative_standard_error(const FilmSnapshot& film);
+
+}  // namespace ptcr::ui
