@@ -20,3 +20,4 @@ target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
           nlohmann_json::nlohmann_json)
 target_compile_definitions(ptcr_engine PRIVATE PTCR_GLTF_SPLIT_SOURCES)
+add_subdirectory(editor)

@@ -60,3 +60,8 @@ set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
 add_executable(ptcr_slow_tests slow/test_slow.cpp)
 target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_slow_tests PROPERTIES LABELS "slow")
+
+# The viewer's editing model (engine/editor): GL-free, runs in the default suite.
+add_executable(ptcr_editor_tests main.cpp test_editor.cpp test_editor_manipulate.cpp)
+target_link_libraries(ptcr_editor_tests PRIVATE ptcr_editor ptcr_renderer Catch2::Catch2 ptcr_warnings)
+catch_discover_tests(ptcr_editor_tests PROPERTIES LABELS "unit")

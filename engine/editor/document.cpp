@@ -1,0 +1,306 @@
+#include "engine/editor/document.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "engine/editor/material_slots.h"
+#include "engine/loaders/native_scene.h"
+
+namespace ptcr {
+
+namespace {
+
+template <class T>
+size_t vector_bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+size_t SceneSnapshot::bytes() const {
+    size_t b = sizeof(*this) + name.capacity() + vector_bytes(materials) + vector_bytes(objects) +
+               vector_bytes(cameras) + vector_bytes(textures) + vector_bytes(lights) +
+               background.path.capacity();
+    for (const MaterialDesc& m : materials) b += m.name.capacity();
+    for (const ObjectDesc& o : objects) b += o.name.capacity();
+    for (const CameraDesc& c : cameras) b += c.name.capacity();
+    for (const TextureDesc& t : textures) b += t.name.capacity();
+    for (const LightDesc& l : lights) b += l.name.capacity();
+    return b;
+}
+
+Document::Document(SceneDesc scene, std::string path) : scene_(std::move(scene)), path_(std::move(path)) {}
+
+ChangeKind Document::take_changes() {
+    ChangeKind k = pending_;
+    pending_ = ChangeKind::None;
+    return k;
+}
+
+void Document::changed(ChangeKind kind) {
+    ++version_;
+    last_change_ = kind;
+    pending_ |= kind;
+}
+
+SceneSnapshot Document::snapshot() const {
+    SceneSnapshot s;
+    s.name = scene_.name;
+    s.materials = scene_.materials;
+    s.objects = scene_.objects;
+    s.cameras = scene_.cameras;
+    s.textures = scene_.textures;
+    s.lights = scene_.lights;
+    s.background = scene_.background;
+    s.sun = scene_.sun;
+    s.fog = scene_.fog;
+    s.settings = scene_.settings;
+    s.mesh_count = scene_.meshes.size();
+    s.image_count = scene_.images.size();
+    s.selected = selected_;
+    return s;
+}
+
+void Document::restore(Entry& e, Entry& detached) {
+    // Give back meshes/images that an earlier undo detached into `e` (a redo of an import).
+    for (MeshDesc& m : e.meshes) scene_.meshes.push_back(std::move(m));
+    for (Image& i : e.images) scene_.images.push_back(std::move(i));
+    e.meshes.clear();
+    e.images.clear();
+    // Detach what was appended after the snapshot (an undo of an import or add).
+    SceneSnapshot& s = e.snapshot;
+    if (scene_.meshes.size() > s.mesh_count) {
+        auto first = scene_.meshes.begin() + static_cast<std::ptrdiff_t>(s.mesh_count);
+        detached.meshes.assign(std::make_move_iterator(first), std::make_move_iterator(scene_.meshes.end()));
+        scene_.meshes.erase(first, scene_.meshes.end());
+    }
+    if (scene_.images.size() > s.image_count) {
+        auto first = scene_.images.begin() + static_cast<std::ptrdiff_t>(s.image_count);
+        detached.images.assign(std::make_move_iterator(first), std::make_move_iterator(scene_.images.end()));
+        scene_.images.erase(first, scene_.images.end());
+    }
+    scene_.name = std::move(s.name);
+    scene_.materials = std::move(s.materials);
+    scene_.objects = std::move(s.objects);
+    scene_.cameras = std::move(s.cameras);
+    scene_.textures = std::move(s.textures);
+    scene_.lights = std::move(s.lights);
+    scene_.background = std::move(s.background);
+    scene_.sun = s.sun;
+    scene_.fog = s.fog;
+    scene_.settings = s.settings;
+    selected_ = valid_object(s.selected) ? s.selected : -1;
+    state_id_ = e.state_id;
+}
+
+size_t Document::history_bytes() const {
+    size_t b = 0;
+    for (const Entry& e : undo_) b += e.snapshot.bytes() + e.label.capacity();
+    for (const Entry& e : redo_) b += e.snapshot.bytes() + e.label.capacity();
+    return b;
+}
+
+void Document::trim_history() {
+    size_t bytes = history_bytes();
+    size_t drop = 0;
+    while (undo_.size() - drop > kMaxUndoSteps ||
+           (bytes > kMaxHistoryBytes && undo_.size() - drop > 1)) {
+        bytes -= undo_[drop].snapshot.bytes() + undo_[drop].label.capacity();
+        ++drop;
+    }
+    undo_.erase(undo_.begin(), undo_.begin() + static_cast<std::ptrdiff_t>(drop));
+}
+
+void Document::push_undo(Entry e) {
+    undo_.push_back(std::move(e));
+    redo_.clear();  // drops meshes/images detached by undone imports too
+    trim_history();
+}
+
+// --- Edit steps ---
+
+void Document::begin_edit(std::string label) {
+    if (edit_depth_++ > 0) return;  // nested: joins the open step
+    open_ = Entry{};
+    open_.label = std::move(label);
+    open_.snapshot = snapshot();
+    open_.state_id = state_id_;
+    open_signalled_ = ChangeKind::None;
+    open_merge_object_ = -1;
+}
+
+void Document::update_edit(ChangeKind kind) {
+    if (!edit_open()) begin_edit("Edit");
+    open_.kind |= kind;
+    open_signalled_ |= kind;
+    changed(kind);
+}
+
+void Document::end_edit(ChangeKind kind) {
+    if (!edit_open()) return;
+    open_.kind |= kind;
+    ChangeKind unsignalled = kind & ~open_signalled_;
+    open_signalled_ |= kind;
+    if (--edit_depth_ > 0) {
+        if (unsignalled != ChangeKind::None) changed(unsignalled);
+        return;
+    }
+    if (open_.kind == ChangeKind::None) return;  // nothing changed: no undo step
+    if (unsignalled != ChangeKind::None) changed(unsignalled);
+    open_.merge_object = open_merge_object_;
+    push_undo(std::move(open_));
+    open_ = Entry{};
+    state_id_ = next_state_id_++;
+}
+
+void Document::cancel_edit() {
+    if (!edit_open()) return;
+    edit_depth_ = 0;
+    Entry dropped;
+    ChangeKind k = open_.kind;
+    restore(open_, dropped);
+    open_ = Entry{};
+    if (k != ChangeKind::None) changed(k);
+}
+
+void Document::notify(ChangeKind kind) { changed(kind); }
+
+bool Document::undo() {
+    if (!can_undo()) return false;
+    Entry e = std::move(undo_.back());
+    undo_.pop_back();
+    Entry r;
+    r.label = e.label;
+    r.kind = e.kind;
+    r.snapshot = snapshot();
+    r.state_id = state_id_;
+    restore(e, r);
+    redo_.push_back(std::move(r));
+    changed(e.kind);
+    return true;
+}
+
+bool Document::redo() {
+    if (!can_redo()) return false;
+    Entry r = std::move(redo_.back());
+    redo_.pop_back();
+    Entry u;
+    u.label = r.label;
+    u.kind = r.kind;
+    u.snapshot = snapshot();
+    u.state_id = state_id_;
+    restore(r, u);
+    undo_.push_back(std::move(u));  // keeps the rest of the redo stack
+    trim_history();
+    changed(r.kind);
+    return true;
+}
+
+// --- Selection and object operations ---
+
+void Document::select(int object) { selected_ = valid_object(object) ? object : -1; }
+
+void Document::delete_object(int object) {
+    if (!valid_object(object)) return;
+    begin_edit("Delete " + scene_.objects[static_cast<size_t>(object)].name);
+    scene_.objects.erase(scene_.objects.begin() + object);
+    if (selected_ == object) selected_ = -1;
+    else if (selected_ > object) --selected_;
+    end_edit(ChangeKind::Geometry);
+}
+
+int Document::duplicate_object(int object) {
+    if (!valid_object(object)) return -1;
+    ObjectDesc copy = scene_.objects[static_cast<size_t>(object)];
+    copy.name += " copy";
+    begin_edit("Duplicate " + scene_.objects[static_cast<size_t>(object)].name);
+    int id = scene_.add_object(std::move(copy));
+    selected_ = id;
+    end_edit(ChangeKind::Geometry);
+    return id;
+}
+
+int Document::add_object(ObjectDesc object, std::optional<MaterialDesc> new_material) {
+    begin_edit("Add " + object.name);
+    ChangeKind kind = ChangeKind::Geometry;
+    if (new_material) {
+        object.material = scene_.add_material(std::move(*new_material));
+        kind |= ChangeKind::Materials;
+    }
+    int id = scene_.add_object(std::move(object));
+    selected_ = id;
+    end_edit(kind);
+    return id;
+}
+
+void Document::set_object_transform(int object, const Mat4d& transform, bool merge_with_previous) {
+    if (!valid_object(object)) return;
+    ObjectDesc& o = scene_.objects[static_cast<size_t>(object)];
+    if (edit_open()) {  // part of an open step
+        o.transform = transform;
+        update_edit(ChangeKind::Transforms);
+        return;
+    }
+    bool merge = merge_with_previous && redo_.empty() && !undo_.empty() &&
+                 undo_.back().merge_object == object && undo_.back().kind == ChangeKind::Transforms &&
+                 state_id_ == merge_state_id_;
+    if (merge) {
+        o.transform = transform;
+        state_id_ = merge_state_id_ = next_state_id_++;
+        changed(ChangeKind::Transforms);
+        return;
+    }
+    begin_edit("Move " + o.name);
+    open_merge_object_ = object;
+    scene_.objects[static_cast<size_t>(object)].transform = transform;
+    end_edit(ChangeKind::Transforms);
+    merge_state_id_ = state_id_;
+}
+
+std::vector<int> Document::import_scene(SceneDesc other) {
+    const auto mesh_off = static_cast<int32_t>(scene_.meshes.size());
+    const auto mat_off = static_cast<int32_t>(scene_.materials.size());
+    const auto tex_off = static_cast<int32_t>(scene_.textures.size());
+    const auto img_off = static_cast<int32_t>(scene_.images.size());
+    auto remap = [](int32_t id, int32_t off, size_t count) {
+        return id >= 0 && static_cast<size_t>(id) < count ? id + off : -1;
+    };
+    begin_edit("Import " + (other.name.empty() ? std::string("scene") : other.name));
+    for (TextureDesc& t : other.textures) t.image = remap(t.image, img_off, other.images.size());
+    for (MaterialDesc& m : other.materials)
+        for_each_texture_slot(m, [&](const TextureSlotInfo&, TextureSlot& s) {
+            s.texture = remap(s.texture, tex_off, other.textures.size());
+        });
+    std::vector<int> ids;
+    for (ObjectDesc& o : other.objects) {
+        o.mesh = remap(o.mesh, mesh_off, other.meshes.size());
+        o.material = remap(o.material, mat_off, other.materials.size());
+        ids.push_back(static_cast<int>(scene_.objects.size()));
+        scene_.objects.push_back(std::move(o));
+    }
+    for (MeshDesc& m : other.meshes) scene_.meshes.push_back(std::move(m));
+    for (Image& i : other.images) scene_.images.push_back(std::move(i));
+    for (TextureDesc& t : other.textures) scene_.textures.push_back(std::move(t));
+    for (MaterialDesc& m : other.materials) scene_.materials.push_back(std::move(m));
+    for (CameraDesc& c : other.cameras) scene_.cameras.push_back(std::move(c));
+    ChangeKind kind = ChangeKind::Geometry | ChangeKind::Materials;
+    if (!other.lights.empty()) kind |= ChangeKind::Lighting;
+    for (LightDesc& l : other.lights) scene_.lights.push_back(std::move(l));
+    end_edit(kind);
+    return ids;
+}
+
+bool Document::save(const std::string& path, Diagnostics& diagnostics) {
+    std::string warnings;
+    std::optional<std::string> err = save_native_scene(scene_, path, &warnings);
+    if (err) {
+        diagnostics.error({path, 0}, *err);
+        return false;
+    }
+    if (!warnings.empty()) diagnostics.warning({path, 0}, warnings);
+    path_ = path;
+    saved_state_id_ = state_id_;
+    return true;
+}
+
+}  // namespace ptcr
