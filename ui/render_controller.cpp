@@ -108,6 +108,11 @@ DisplayImage RenderController::image() const {
     return image_;
 }
 
+uint64_t RenderController::request() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return request_.serial;
+}
+
 RenderStats RenderController::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return stats_;
@@ -203,6 +208,7 @@ void RenderController::worker_loop() {
                 baked_version_ = scene_version;
                 bake_diag_ = std::move(diag);
                 stats_.baking = false;
+                ++stats_.bakes;
                 stats_.last_bake_seconds = ms_since(t0) * 1e-3;
                 continue;  // the request may have changed while baking: look again
             }
@@ -237,6 +243,7 @@ void RenderController::worker_loop() {
             ++image_.serial;
             image_.preview = stage == 0;
             image_.scene_version = scene_version;
+            image_.request = active_serial;
             stats_.spp = image_.film->min_spp;
             stats_.relative_error = rse;
             if (!first_shown) {

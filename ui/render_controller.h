@@ -43,6 +43,7 @@ struct DisplayImage {
     uint64_t serial = 0;          ///< changes whenever a new snapshot is published
     bool preview = false;         ///< a low-resolution preview stage
     uint64_t scene_version = 0;   ///< the scene version it shows
+    uint64_t request = 0;         ///< request() serial it was rendered for
 };
 
 struct RenderStats {
@@ -60,6 +61,7 @@ struct RenderStats {
     bool paused = false;
     int width = 0, height = 0;     ///< full-resolution size
     uint64_t restarts = 0;
+    uint64_t bakes = 0;
 };
 
 class RenderController {
@@ -78,6 +80,8 @@ public:
     void set_paused(bool paused);
 
     DisplayImage image() const;
+    /// Serial of the latest request (every set_* call that changed something bumps it).
+    uint64_t request() const;
     RenderStats stats() const;
     /// The most recently baked scene (for picking), and the version it was baked from.
     std::shared_ptr<const RenderScene> baked_scene(uint64_t* version = nullptr) const;
