@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "engine/editor/manipulate.h"
@@ -46,7 +47,7 @@ float FrameTimes::max(const std::deque<float>& v) const {
     return m;
 }
 
-App::App(const ViewerOptions& opt) : opt_(opt) { rs_.threads = opt.threads; }
+App::App(const ViewerOptions& opt) : opt_(opt), ctrl_(5) { rs_.threads = opt.threads; }
 
 App::~App() {
     if (window_) {
@@ -162,11 +163,11 @@ int App::run() {
         const float work = std::chrono::duration<float, std::milli>(t1 - t0).count();
         const float total = std::chrono::duration<float, std::milli>(Clock::now() - t_last_frame_).count();
         t_last_frame_ = Clock::now();
-        times_.add(work, total);
+        if (++frames_ > 10) times_.add(work, total);  // the first frames compile shaders, build fonts
     }
     if (!opt_.quiet) {
         RenderStats s = ctrl_.stats();
-        std::printf("viewer: %zu frames timed, UI frame work %.2f ms mean, %.2f ms max; frame interval %.2f ms mean, %.2f ms max; %llu spp, %.2f Mrays/s\n",
+        std::printf("viewer: %zu frames timed (after 10 warm-up frames), UI frame work %.2f ms mean, %.2f ms max; frame interval %.2f ms mean, %.2f ms max; %llu spp, %.2f Mrays/s\n",
                     times_.work_ms.size(), double(times_.mean(times_.work_ms)), double(times_.max(times_.work_ms)),
                     double(times_.mean(times_.frame_ms)), double(times_.max(times_.frame_ms)),
                     static_cast<unsigned long long>(s.spp), s.mrays_per_s);
@@ -176,6 +177,7 @@ int App::run() {
 }
 
 void App::frame() {
+    t_frame_begin_ = Clock::now();
     glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
     glfwGetWindowSize(window_, &win_w_, &win_h_);
     poll_load();
@@ -204,13 +206,26 @@ void App::frame() {
     sync_render();
     draw_overlay();
 
+    static const bool profile = std::getenv("PTCR_VIEW_PROFILE") != nullptr;
+    auto tp0 = Clock::now();
+    if (profile) glFinish();
+    auto tp1 = Clock::now();
     glViewport(0, 0, fb_w_, fb_h_);
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     display_->draw(0, 0, fb_w_, fb_h_, disp_);
+    if (profile) glFinish();
+    auto tp2 = Clock::now();
     ImGui::Render();
     glViewport(0, 0, fb_w_, fb_h_);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (profile) {
+        glFinish();
+        auto tp3 = Clock::now();
+        auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+        std::fprintf(stderr, "profile: ui+upload %.1f ms, image draw %.1f ms, imgui draw %.1f ms\n", ms(t_frame_begin_, tp1), ms(tp1, tp2), ms(tp2, tp3));
+    }
+    static_cast<void>(tp0);
 }
 
 // Sends the current state to the render controller and picks up new images.

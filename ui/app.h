@@ -117,7 +117,8 @@ private:
     bool camera_sent_ = false;
     int fb_w_ = 0, fb_h_ = 0, win_w_ = 0, win_h_ = 0;
     FrameTimes times_;
-    std::chrono::steady_clock::time_point t_start_, t_last_frame_;
+    uint64_t frames_ = 0;
+    std::chrono::steady_clock::time_point t_start_, t_last_frame_, t_frame_begin_;
 
     // Mouse state.
     enum class Drag { None, Pending, Orbit, Pan, Move, Look };

@@ -40,6 +40,8 @@ int tonemap_shader_code(ToneMap t) {
 }
 
 GlDisplay::~GlDisplay() {
+    if (mapped_) glDeleteTextures(1, &mapped_);
+    if (fbo_) glDeleteFramebuffers(1, &fbo_);
     if (texture_) glDeleteTextures(1, &texture_);
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (program_) glDeleteProgram(program_);
@@ -88,6 +90,7 @@ void GlDisplay::upload(const FilmSnapshot& film) {
 }
 
 void GlDisplay::upload(int width, int height, const float* rgb) {
+    mapped_valid_ = false;
     glBindTexture(GL_TEXTURE_2D, texture_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     if (width != tex_w_ || height != tex_h_) {
@@ -99,7 +102,39 @@ void GlDisplay::upload(int width, int height, const float* rgb) {
     }
 }
 
-void GlDisplay::draw(int x, int y, int w, int h, const DisplaySettings& display) const {
+void GlDisplay::draw(int x, int y, int w, int h, const DisplaySettings& display) {
+    if (!has_image() || w <= 0 || h <= 0) return;
+    GLint target_fbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target_fbo);
+    const bool same = mapped_settings_.exposure_ev == display.exposure_ev &&
+                      mapped_settings_.tonemap == display.tonemap && mapped_settings_.dither == display.dither;
+    if (!mapped_valid_ || !same || mapped_w_ != tex_w_ || mapped_h_ != tex_h_) {
+        if (!fbo_) {
+            glGenFramebuffers(1, &fbo_);
+            glGenTextures(1, &mapped_);
+        }
+        if (mapped_w_ != tex_w_ || mapped_h_ != tex_h_) {
+            glBindTexture(GL_TEXTURE_2D, mapped_);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tex_w_, tex_h_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+            glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, mapped_, 0);
+            mapped_w_ = tex_w_;
+            mapped_h_ = tex_h_;
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+        draw_direct(0, 0, tex_w_, tex_h_, display);
+        mapped_valid_ = true;
+        mapped_settings_ = display;
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
+    // A preview smaller than the window is scaled up smoothly; a full-size image is copied.
+    const bool scaled = tex_w_ != w || tex_h_ != h;
+    glBlitFramebuffer(0, 0, tex_w_, tex_h_, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, scaled ? GL_LINEAR : GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
+}
+
+void GlDisplay::draw_direct(int x, int y, int w, int h, const DisplaySettings& display) const {
     if (!has_image() || w <= 0 || h <= 0) return;
     glViewport(x, y, w, h);
     glDisable(GL_BLEND);

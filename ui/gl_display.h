@@ -22,14 +22,21 @@ public:
     void upload(const FilmSnapshot& film);
     /// Uploads raw RGB floats (tests).
     void upload(int width, int height, const float* rgb);
-    /// Draws the film stretched over the viewport (x, y, w, h in framebuffer pixels).
-    void draw(int x, int y, int w, int h, const DisplaySettings& display) const;
+    /// Draws the film stretched over the viewport (x, y, w, h in framebuffer pixels) of the
+    /// framebuffer bound when called.
+    void draw(int x, int y, int w, int h, const DisplaySettings& display);
+    /// Runs the display shader over the film into the currently bound framebuffer at (x, y, w, h).
+    void draw_direct(int x, int y, int w, int h, const DisplaySettings& display) const;
     bool has_image() const { return tex_w_ > 0; }
     int image_width() const { return tex_w_; }
     int image_height() const { return tex_h_; }
 
 private:
     unsigned program_ = 0, vao_ = 0, texture_ = 0;
+    unsigned fbo_ = 0, mapped_ = 0;  ///< the tone-mapped 8-bit image
+    int mapped_w_ = 0, mapped_h_ = 0;
+    bool mapped_valid_ = false;
+    DisplaySettings mapped_settings_;
     int tex_w_ = 0, tex_h_ = 0;
     int loc_film_ = -1, loc_exposure_ = -1, loc_tonemap_ = -1, loc_dither_ = -1, loc_size_ = -1;
 };

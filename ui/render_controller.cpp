@@ -4,6 +4,10 @@
 #include <chrono>
 #include <cmath>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "renderer/camera.h"
 #include "renderer/render_session.h"
 
@@ -40,7 +44,9 @@ double relative_standard_error(const FilmSnapshot& film) {
     return std::sqrt(var_sum / static_cast<double>(n)) / mean;
 }
 
-RenderController::RenderController() { thread_ = std::thread([this] { worker_loop(); }); }
+RenderController::RenderController(int worker_nice) : worker_nice_(worker_nice) {
+    thread_ = std::thread([this] { worker_loop(); });
+}
 
 RenderController::~RenderController() {
     {
@@ -136,6 +142,10 @@ bool RenderController::idle() const {
 
 // The worker's loop: compare the latest request with what is running and act on the difference.
 void RenderController::worker_loop() {
+    // Baking and rendering (the session threads and their OpenMP team inherit this) run at a
+    // lower priority than the UI thread, so the window stays responsive on a busy machine.
+    if (worker_nice_ > 0)
+        static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_));
     std::unique_ptr<RenderSession> session;
     int stage = -1;  // 0: preview, 1: full resolution
     uint64_t active_serial = ~uint64_t(0);

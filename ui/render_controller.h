@@ -66,7 +66,8 @@ struct RenderStats {
 
 class RenderController {
 public:
-    RenderController();
+    /// `worker_nice` > 0 lowers the priority of baking and rendering threads (Linux nice).
+    explicit RenderController(int worker_nice = 0);
     ~RenderController();
     RenderController(const RenderController&) = delete;
     RenderController& operator=(const RenderController&) = delete;
@@ -118,6 +119,7 @@ private:
     Diagnostics bake_diag_;
     bool idle_ = false;
 
+    int worker_nice_ = 0;
     std::thread thread_;
 };
 

@@ -70,7 +70,7 @@ int main() {
                     ds.exposure_ev = ev;
                     ds.tonemap = op;
                     ds.dither = dither;
-                    display.draw(0, 0, W, H, ds);
+                    display.draw(0, 0, W, H, ds);  // through the cached 8-bit image and the blit
                     std::vector<unsigned char> gpu(4u * W * H);
                     glPixelStorei(GL_PACK_ALIGNMENT, 1);
                     glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, gpu.data());
