@@ -97,6 +97,7 @@ TEST_CASE("editor: ChangeKind flags combine and test", "[editor]") {
     CHECK(has_any(k, ChangeKind::Lighting));
     CHECK_FALSE(has_any(k, ChangeKind::Camera));
     CHECK_FALSE(needs_restart(ChangeKind::Display));
+    CHECK_FALSE(needs_restart(ChangeKind::Metadata));
     CHECK(needs_restart(ChangeKind::Display | ChangeKind::Camera));
     CHECK((~ChangeKind::Display & ChangeKind::Display) == ChangeKind::None);
 }

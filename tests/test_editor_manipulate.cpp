@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/editor/manipulate.h"
+#include "engine/editor/trs.h"
 #include "renderer/camera.h"
 
 using namespace ptcr;
@@ -206,5 +207,50 @@ TEST_CASE("editor: new primitives are placed in view in front of the camera", "[
         // The quad faces the camera: its +Y normal points back at the viewer.
         Vec3d n = glm::normalize(transform_vector(s.objects[2].transform, {0, 1, 0}));
         CHECK(glm::dot(n, v.forward) == Approx(-1.0));
+    }
+}
+
+TEST_CASE("editor: TRS decomposition inverts compose_trs", "[editor]") {
+    auto close = [](const Mat4d& a, const Mat4d& b) {
+        double e = 0.0;
+        for (int c = 0; c < 4; ++c) e = std::max(e, glm::length(a[c] - b[c]));
+        return e < 1e-9;
+    };
+    const Vec3d rots[] = {{0, 0, 0}, {10, 20, 30}, {-170, 85, 179}, {45, -89.9, -120}, {0, 90, 0}, {30, -90, 10}};
+    const Vec3d scales[] = {{1, 1, 1}, {0.5, 2, 3}, {-1, 1, 1}, {1e-3, 1e3, 1}};
+    for (const Vec3d& r : rots)
+        for (const Vec3d& sc : scales) {
+            INFO("rotation " << r.x << " " << r.y << " " << r.z << " scale " << sc.x << " " << sc.y << " " << sc.z);
+            Mat4d m = compose_trs({1, -2, 3}, r, sc);
+            Trs t;
+            CHECK(decompose_trs(m, &t));
+            CHECK(close(compose_trs(t), m));
+            CHECK(t.translation == Vec3d(1, -2, 3));
+            CHECK(std::fabs(t.rotation_deg.y) <= 90.0 + 1e-9);
+            // Euler angles come back as given when unambiguous (|y| < 90, positive scale).
+            if (std::fabs(r.y) < 89.0 && sc.x > 0) {
+                CHECK(t.rotation_deg.x == Approx(r.x).margin(1e-7));
+                CHECK(t.rotation_deg.y == Approx(r.y).margin(1e-7));
+                CHECK(t.rotation_deg.z == Approx(r.z).margin(1e-7));
+                CHECK(t.scale.x == Approx(sc.x));
+            }
+        }
+    Mat4d shear(1.0);
+    shear[1][0] = 0.5;  // x += 0.5 y
+    Trs t;
+    CHECK_FALSE(decompose_trs(shear, &t));
+    CHECK(is_finite(t.rotation_deg));
+    CHECK_FALSE(decompose_trs(scale_matrix({1, 0, 1}), &t));  // a flattened object
+}
+
+TEST_CASE("editor: look_transform points -Z along the direction", "[editor]") {
+    for (Vec3d dir : {Vec3d(1, 0, 0), Vec3d(0, -1, 0), Vec3d(0, 1, 0), Vec3d(0.3, -2, 0.7), Vec3d(0, 0, 0)}) {
+        Mat4d m = look_transform({1, 2, 3}, dir);
+        Vec3d want = glm::length(dir) > 0 ? glm::normalize(dir) : Vec3d(0, -1, 0);
+        CHECK(glm::length(forward_axis(m) - want) < 1e-12);
+        CHECK(glm::length(transform_point(m, {0, 0, 0}) - Vec3d(1, 2, 3)) < 1e-12);
+        Trs t;
+        CHECK(decompose_trs(m, &t));  // a pure rotation and translation
+        CHECK(glm::length(t.scale - Vec3d(1.0)) < 1e-12);
     }
 }

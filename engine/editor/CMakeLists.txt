@@ -3,6 +3,7 @@
 add_library(ptcr_editor STATIC
   document.cpp
   manipulate.cpp
+  trs.cpp
 )
 target_include_directories(ptcr_editor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ptcr_editor PUBLIC ptcr_engine PRIVATE ptcr_warnings)

@@ -45,7 +45,8 @@ enum class ChangeKind : uint32_t {
     Geometry = 16,  ///< objects added/removed, shapes or meshes changed
     Lighting = 32,  ///< lights, background, sun, fog
     Settings = 64,  ///< render settings (spp, bounces, sampler, size)
-    All = 127,
+    Metadata = 128,  ///< names and other data the renderer ignores: undoable, no restart
+    All = 255,
 };
 constexpr ChangeKind operator|(ChangeKind a, ChangeKind b) {
     return static_cast<ChangeKind>(static_cast<uint32_t>(a) | static_cast<uint32_t>(b));
@@ -60,8 +61,8 @@ constexpr ChangeKind& operator|=(ChangeKind& a, ChangeKind b) { return a = a | b
 constexpr ChangeKind& operator&=(ChangeKind& a, ChangeKind b) { return a = a & b; }
 /// True when `set` contains any bit of `flags`.
 constexpr bool has_any(ChangeKind set, ChangeKind flags) { return (set & flags) != ChangeKind::None; }
-/// True when a change of this kind invalidates the rendered image (anything but Display).
-constexpr bool needs_restart(ChangeKind k) { return has_any(k, ~ChangeKind::Display); }
+/// True when a change of this kind invalidates the rendered image (not Display or Metadata).
+constexpr bool needs_restart(ChangeKind k) { return has_any(k, ~(ChangeKind::Display | ChangeKind::Metadata)); }
 
 /// Everything of a SceneDesc except mesh and image storage (which it only counts). By design
 /// this type holds no MeshDesc or Image: an undo step costs the size of the small data only.

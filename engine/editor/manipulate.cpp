@@ -167,6 +167,25 @@ CameraDesc frame_bounds(const CameraDesc& cam, const Aabb3d& bounds, double aspe
     return out;
 }
 
+Mat4d look_transform(const Vec3d& position, const Vec3d& direction) {
+    Vec3d f = glm::length(direction) > 0.0 && is_finite(direction) ? glm::normalize(direction) : Vec3d(0, -1, 0);
+    Vec3d z = -f;
+    Vec3d up = std::fabs(z.y) < 0.999 ? Vec3d(0, 1, 0) : Vec3d(0, 0, -1);
+    Vec3d x = glm::normalize(glm::cross(up, z));
+    Vec3d y = glm::cross(z, x);
+    Mat4d m(1.0);
+    m[0] = glm::dvec4(x, 0.0);
+    m[1] = glm::dvec4(y, 0.0);
+    m[2] = glm::dvec4(z, 0.0);
+    m[3] = glm::dvec4(position, 1.0);
+    return m;
+}
+
+Vec3d forward_axis(const Mat4d& m) {
+    Vec3d f = -Vec3d(m[2]);
+    return glm::length(f) > 0.0 ? glm::normalize(f) : Vec3d(0, 0, -1);
+}
+
 ObjectDesc make_sphere_object(const CameraDesc& cam, double aspect, std::string name) {
     return place_primitive(cam, aspect, std::move(name), ShapeKind::Sphere, 0.2, false);
 }

@@ -64,6 +64,13 @@ Mat4d drag_in_view_plane(const Mat4d& transform, const CameraDesc& cam, double a
 /// Returns `cam` unchanged for empty or non-finite bounds.
 CameraDesc frame_bounds(const CameraDesc& cam, const Aabb3d& bounds, double aspect);
 
+/// World from local for a light or camera at `position` whose -Z axis points along
+/// `direction` (need not be normalized; a zero direction points down -Y), +Y as close to world
+/// up as possible.
+Mat4d look_transform(const Vec3d& position, const Vec3d& direction);
+/// The -Z axis of `m`, normalized (a light's direction).
+Vec3d forward_axis(const Mat4d& m);
+
 /// New primitives centred on the view axis at the camera's focus (target) distance, sized to
 /// about a fifth of the view height there. `material` is left -1 (the caller assigns one).
 ObjectDesc make_sphere_object(const CameraDesc& cam, double aspect, std::string name = "Sphere");

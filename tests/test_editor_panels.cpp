@@ -1,0 +1,180 @@
+// The scene panels on a headless Dear ImGui context (no window, no GL): drawing them never
+// modifies the document, and real mouse interactions with the bound widgets give one undo step
+// per drag or click while the renderer sees every frame of a drag.
+#include <imgui.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+
+#include "engine/builtin_scenes.h"
+#include "engine/editor/document.h"
+#include "ui/panels/edit_widgets.h"
+#include "ui/panels/scene_panels.h"
+
+using namespace ptcr;
+using namespace ptcr::ui;
+
+namespace {
+
+class HeadlessImGui {
+public:
+    HeadlessImGui() {
+        ImGui::CreateContext();
+        ImGuiIO& io = ImGui::GetIO();
+        io.DisplaySize = ImVec2(1600, 1000);
+        io.IniFilename = nullptr;
+        io.DeltaTime = 1.0f / 60.0f;
+        unsigned char* pixels = nullptr;
+        int w = 0, h = 0;
+        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // builds the font atlas
+    }
+    ~HeadlessImGui() { ImGui::DestroyContext(); }
+    HeadlessImGui(const HeadlessImGui&) = delete;
+    HeadlessImGui& operator=(const HeadlessImGui&) = delete;
+
+    void frame(const std::function<void()>& draw) {
+        ImGui::NewFrame();
+        draw();
+        ImGui::Render();
+    }
+    void mouse(float x, float y, bool down) {
+        ImGuiIO& io = ImGui::GetIO();
+        io.MousePos = ImVec2(x, y);
+        io.MouseDown[0] = down;
+    }
+};
+
+void draw_all_panels(Document& doc) {
+    draw_outline_panel(doc);
+    draw_inspector_panel(doc);
+    draw_material_panel(doc);
+    draw_lights_panel(doc);
+    draw_environment_panel(doc);
+}
+
+/// A scene that exercises every panel branch: lights of all kinds (one spot with inner > outer,
+/// which the panel only flags), a map background without an image, fog, sun, textured material.
+SceneDesc make_busy_scene() {
+    SceneDesc s = make_material_chart();
+    LightDesc spot;
+    spot.kind = LightDesc::Kind::Spot;
+    spot.inner_cone = 1.0f;
+    spot.outer_cone = 0.5f;
+    s.lights.push_back(spot);
+    LightDesc dir;
+    dir.kind = LightDesc::Kind::Directional;
+    s.lights.push_back(dir);
+    s.lights.push_back(LightDesc{});
+    s.background.kind = BackgroundDesc::Kind::Map;
+    s.background.turbidity = 50.0f;  // absurd: flagged, not changed by drawing
+    s.fog.enabled = true;
+    s.sun.enabled = true;
+    TextureDesc checker;
+    checker.kind = TextureDesc::Kind::Checker;
+    s.add_texture(checker);
+    if (!s.materials.empty()) {
+        s.materials[0].base_color_texture.texture = 0;
+        s.materials[0].normal_texture.texture = 7;  // invalid index: shown as such
+        s.materials[0].interior_scattering = Vec3(1.0f);
+    }
+    ObjectDesc bad;
+    bad.name = "bad indices";
+    bad.mesh = 99;
+    bad.material = 99;
+    s.add_object(bad);
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("editor panels: drawing never modifies the document", "[editor][panels]") {
+    HeadlessImGui gui;
+    for (SceneDesc scene : {make_cornell_box(), make_busy_scene()}) {
+        Document doc(std::move(scene));
+        const uint64_t v0 = doc.version();
+        const int n = static_cast<int>(doc.scene().objects.size());
+        for (int sel = -1; sel < n; ++sel) {
+            doc.select(sel);
+            for (int f = 0; f < 3; ++f) gui.frame([&] { draw_all_panels(doc); });
+        }
+        CHECK(doc.version() == v0);
+        CHECK(doc.undo_steps() == 0);
+        CHECK_FALSE(doc.dirty());
+        CHECK_FALSE(doc.edit_open());
+    }
+}
+
+TEST_CASE("editor panels: a slider drag is one undo step and live every frame", "[editor][panels]") {
+    HeadlessImGui gui;
+    Document doc(make_cornell_box());
+    const float r0 = doc.scene_for_edit().materials[0].roughness = 0.5f;  // the baseline
+    ImVec2 lo, hi;
+    auto draw = [&] {
+        ImGui::SetNextWindowPos(ImVec2(10, 10));
+        ImGui::SetNextWindowSize(ImVec2(400, 200));
+        ImGui::Begin("test");
+        edit_float(doc, "Roughness", doc.scene_for_edit().materials[0].roughness, ChangeKind::Materials, 0.0f, 1.0f);
+        lo = ImGui::GetItemRectMin();
+        hi = ImGui::GetItemRectMax();
+        ImGui::End();
+    };
+    gui.mouse(0, 0, false);
+    gui.frame(draw);
+    const float x = 0.5f * (lo.x + hi.x), y = 0.5f * (lo.y + hi.y);
+    gui.mouse(x, y, false);
+    gui.frame(draw);
+    gui.mouse(x, y, true);
+    gui.frame(draw);
+    uint64_t v = doc.version();
+    int live_updates = 0;
+    for (int i = 1; i <= 8; ++i) {
+        gui.mouse(x + 6.0f * static_cast<float>(i), y, true);
+        gui.frame(draw);
+        if (doc.version() > v) ++live_updates;
+        v = doc.version();
+        CHECK(doc.undo_steps() == 0);  // still dragging: the step is open
+    }
+    CHECK(live_updates >= 6);
+    CHECK(doc.scene().materials[0].roughness > r0);
+    gui.mouse(x + 48.0f, y, false);
+    gui.frame(draw);
+    gui.frame(draw);
+    CHECK_FALSE(doc.edit_open());
+    CHECK(doc.undo_steps() == 1);
+    CHECK(doc.undo_label() == "Roughness");
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().materials[0].roughness == r0);
+}
+
+TEST_CASE("editor panels: a checkbox click is one undo step", "[editor][panels]") {
+    HeadlessImGui gui;
+    Document doc(make_cornell_box());
+    const bool vis0 = doc.scene().objects[0].visible;
+    ImVec2 lo, hi;
+    auto draw = [&] {
+        ImGui::SetNextWindowPos(ImVec2(10, 10));
+        ImGui::SetNextWindowSize(ImVec2(400, 200));
+        ImGui::Begin("test");
+        edit_bool(doc, "Visible", doc.scene_for_edit().objects[0].visible, ChangeKind::Geometry);
+        lo = ImGui::GetItemRectMin();
+        hi = ImGui::GetItemRectMax();
+        ImGui::End();
+    };
+    gui.mouse(0, 0, false);
+    gui.frame(draw);
+    const float x = lo.x + 0.25f * (hi.y - lo.y), y = 0.5f * (lo.y + hi.y);  // on the box
+    gui.mouse(x, y, false);
+    gui.frame(draw);
+    gui.mouse(x, y, true);
+    gui.frame(draw);
+    gui.mouse(x, y, false);
+    gui.frame(draw);
+    gui.frame(draw);
+    CHECK(doc.scene().objects[0].visible == !vis0);
+    CHECK(doc.undo_steps() == 1);
+    CHECK_FALSE(doc.edit_open());
+    CHECK(has_any(doc.last_change(), ChangeKind::Geometry));
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().objects[0].visible == vis0);
+}

@@ -1,0 +1,30 @@
+#pragma once
+// The viewer's scene panels (Dear ImGui). Each function draws one window for this frame and
+// edits the document only through its edit steps (engine/editor/document.h), so every widget
+// interaction is one undo step and the renderer sees live changes through Document::version().
+// Call them between ImGui::NewFrame and ImGui::Render; `open` (optional) is the window's close
+// button state.
+#include "engine/editor/document.h"
+
+namespace ptcr::ui {
+
+/// What the outline asks the viewer to do (things the document does not own).
+struct OutlineActions {
+    int view_camera = -1;          ///< double-clicked scene camera: look through it
+    bool frame_selection = false;  ///< "Frame" in an object's context menu
+};
+
+/// Objects, lights, cameras, sky and fog as a tree. Click selects; checkbox toggles
+/// visibility; right-click: rename, duplicate, delete (lights and cameras: rename, delete).
+void draw_outline_panel(Document& doc, bool* open = nullptr, OutlineActions* actions = nullptr);
+/// The selected object: name, translate / rotate (XYZ Euler degrees) / scale decomposed from
+/// and recomposed into its transform, material assignment, "New material", visibility.
+void draw_inspector_panel(Document& doc, bool* open = nullptr);
+/// Every parameter of the selected object's material, grouped in collapsing headers.
+void draw_material_panel(Document& doc, bool* open = nullptr);
+/// Punctual lights: add point / spot / directional, edit, delete.
+void draw_lights_panel(Document& doc, bool* open = nullptr);
+/// Background (constant / map / sky), sun and fog.
+void draw_environment_panel(Document& doc, bool* open = nullptr);
+
+}  // namespace ptcr::ui
