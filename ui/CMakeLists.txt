@@ -44,4 +44,6 @@ add_library(ptcr_ui STATIC
 target_include_directories(ptcr_ui PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ptcr_ui PUBLIC ptcr_view_core ptcr_editor
   PRIVATE ptcr_warnings glfw PkgConfig::EPOXY PkgConfig::IMGUI PkgConfig::STB ${CMAKE_DL_LIBS})
+# The editor helper's scene panels (outline, inspector, material, lights, environment).
+add_subdirectory(panels)
 set(PTCR_HAVE_VIEWER ON PARENT_SCOPE)

@@ -98,15 +98,12 @@ bool App::init(std::string* error) {
     display_ = std::make_unique<GlDisplay>();
     if (!display_->init(error)) return false;
 
-    // The first scene is loaded synchronously: there is nothing to show before it.
-    LoadResult r = load_scene(opt_.scene);
-    for (const Diagnostic& d : r.diagnostics.all())
-        if (d.severity != Severity::Info) std::fprintf(stderr, "%s\n", format_diagnostic(d).c_str());
-    if (!r.scene) {
-        *error = opt_.scene + ": cannot load the scene";
-        return false;
-    }
-    replace_document(std::move(*r.scene), opt_.scene.rfind("builtin:", 0) == 0 ? std::string() : opt_.scene);
+    // The first scene loads in the background like any other: the window answers at once.
+    SceneDesc empty;
+    empty.name = "empty";
+    replace_document(std::move(empty), std::string());
+    initial_load_ = true;
+    start_load(opt_.scene, LoadJob::Mode::Replace);
     return true;
 }
 
@@ -143,6 +140,7 @@ int App::run() {
             request_quit();
         }
         frame();
+        if (exit_code_ != 0) break;
         const double elapsed = std::chrono::duration<double>(Clock::now() - t_start_).count();
         const bool exiting = opt_.exit_after > 0.0 && elapsed >= opt_.exit_after;
         if (exiting && !opt_.screenshot.empty()) {
@@ -165,6 +163,7 @@ int App::run() {
         t_last_frame_ = Clock::now();
         if (++frames_ > 10) times_.add(work, total);  // the first frames compile shaders, build fonts
     }
+    if (exit_code_ != 0) return exit_code_;
     if (!opt_.quiet) {
         RenderStats s = ctrl_.stats();
         std::printf("viewer: %zu frames timed (after 10 warm-up frames), UI frame work %.2f ms mean, %.2f ms max; frame interval %.2f ms mean, %.2f ms max; %llu spp, %.2f Mrays/s\n",
@@ -194,7 +193,7 @@ void App::frame() {
         if (panels_.stats) panel_stats();
         if (panels_.camera) panel_camera();
         if (panels_.display) panel_display();
-        if (panels_.scene) panel_scene();
+        panel_scene();
         if (panels_.help) panel_help();
         panel_messages();
     }
@@ -297,8 +296,11 @@ void App::draw_overlay() {
 
 void App::message(const std::string& text, bool error) {
     messages_.emplace_back(text, error);
+    last_message_time_ = Clock::now();
+    unread_error_ |= error;
     if (messages_.size() > 50) messages_.erase(messages_.begin());
-    std::fprintf(stderr, "%s%s\n", error ? "error: " : "", text.c_str());
+    const bool tagged = text.rfind("error: ", 0) == 0 || text.rfind("warning: ", 0) == 0;
+    std::fprintf(stderr, "%s%s\n", error && !tagged ? "error: " : "", text.c_str());
 }
 
 int run_viewer(const ViewerOptions& options) {

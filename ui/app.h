@@ -33,7 +33,8 @@ struct FrameTimes {
 };
 
 struct Panels {
-    bool render = true, camera = true, display = true, stats = true, scene = true;
+    bool render = true, camera = false, display = true, stats = true;
+    bool outline = true, inspector = true, material = false, lights = false, environment = false;
     bool help = false;
     bool all_hidden = false;  ///< F1
 };
@@ -139,7 +140,11 @@ private:
     DialogPurpose dialog_purpose_ = DialogPurpose::None;
     bool ask_quit_ = false;
     bool quit_ = false;
+    bool initial_load_ = false;  ///< the scene given on the command line is loading
+    int exit_code_ = 0;
     std::vector<std::pair<std::string, bool>> messages_;  ///< text, is_error
+    std::chrono::steady_clock::time_point last_message_time_;
+    bool unread_error_ = false;
     std::string last_screenshot_;
 };
 

@@ -68,7 +68,13 @@ void App::draw_menu() {
         ImGui::MenuItem("Camera", nullptr, &panels_.camera);
         ImGui::MenuItem("Display", nullptr, &panels_.display);
         ImGui::MenuItem("Statistics", nullptr, &panels_.stats);
-        ImGui::MenuItem("Scene", nullptr, &panels_.scene);
+        ImGui::Separator();
+        ImGui::MenuItem("Outline", nullptr, &panels_.outline);
+        ImGui::MenuItem("Object inspector", nullptr, &panels_.inspector);
+        ImGui::MenuItem("Material", nullptr, &panels_.material);
+        ImGui::MenuItem("Lights", nullptr, &panels_.lights);
+        ImGui::MenuItem("Sky, sun, background, fog", nullptr, &panels_.environment);
+        ImGui::Separator();
         ImGui::MenuItem("Controls", nullptr, &panels_.help);
         ImGui::MenuItem("Selection outline", nullptr, &show_outline_);
         ImGui::Separator();
@@ -203,13 +209,16 @@ void App::poll_load() {
         if (d.severity != Severity::Info) message(format_diagnostic(d), d.severity == Severity::Error);
     if (!r.scene) {
         message(load_->path + ": not loaded; the current scene is unchanged", true);
+        if (initial_load_) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
     } else if (load_->mode == LoadJob::Mode::Import) {
         auto added = doc_->import_scene(std::move(*r.scene));
         message("imported " + std::to_string(added.size()) + " objects from " + load_->path);
     } else {
-        replace_document(std::move(*r.scene), load_->path);
+        const bool builtin = load_->path.rfind("builtin:", 0) == 0;
+        replace_document(std::move(*r.scene), builtin ? std::string() : load_->path);
         message("opened " + load_->path);
     }
+    initial_load_ = false;
     load_.reset();
 }
 

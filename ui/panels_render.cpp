@@ -15,20 +15,22 @@ const char* kSamplers[] = {"Independent (random)", "Sobol (low discrepancy)"};
 }  // namespace
 
 void App::panel_render() {
-    ImGui::SetNextWindowPos(ImVec2(10, 30), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 26), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Render", &panels_.render)) {
         ImGui::End();
         return;
     }
+    ImGui::PushItemWidth(150);
     ImGui::Checkbox("Pause (P)", &paused_);
     int pass = static_cast<int>(rs_.max_pass_spp);
-    if (ImGui::SliderInt("Samples per pass", &pass, 1, 256, "%d", ImGuiSliderFlags_Logarithmic))
+    if (ImGui::SliderInt("Samples / pass", &pass, 1, 256, "%d", ImGuiSliderFlags_Logarithmic))
         rs_.max_pass_spp = static_cast<uint32_t>(std::max(1, pass));
     int max_spp = static_cast<int>(std::min<uint64_t>(rs_.max_spp, 1u << 30));
-    if (ImGui::InputInt("Max spp (0 = none)", &max_spp, 16, 256)) rs_.max_spp = static_cast<uint64_t>(std::max(0, max_spp));
+    if (ImGui::InputInt("Max spp (0: none)", &max_spp, 16, 256)) rs_.max_spp = static_cast<uint64_t>(std::max(0, max_spp));
     float secs = static_cast<float>(rs_.max_seconds);
-    if (ImGui::InputFloat("Max seconds (0 = none)", &secs, 1.0f, 10.0f, "%.0f"))
+    if (ImGui::InputFloat("Max s (0: none)", &secs, 1.0f, 10.0f, "%.0f"))
         rs_.max_seconds = std::max(0.0, static_cast<double>(secs));
     ImGui::SliderInt("Bounces", &rs_.integrator.max_bounces, 0, 64);
     int sampler = static_cast<int>(rs_.integrator.sampler);
@@ -38,7 +40,7 @@ void App::panel_render() {
     if (ImGui::Combo("View", &view, kDebugViews, IM_ARRAYSIZE(kDebugViews)))
         rs_.integrator.debug_view = static_cast<DebugView>(view);
     if (rs_.integrator.debug_view == DebugView::Bounce) ImGui::SliderInt("Bounce", &rs_.integrator.debug_bounce, 0, 16);
-    ImGui::SliderInt("Threads (0 = all)", &rs_.threads, 0, 64);
+    ImGui::SliderInt("Threads (0: all)", &rs_.threads, 0, 64);
     ImGui::SliderFloat("Resolution scale", &resolution_scale_, 0.1f, 2.0f, "%.2f");
     ImGui::SliderInt("Frame-rate cap", &fps_cap_, 0, 240, fps_cap_ == 0 ? "none" : "%d fps");
     int seed = static_cast<int>(rs_.seed);
@@ -46,14 +48,15 @@ void App::panel_render() {
     ImGui::Checkbox("Use the BVH", &rs_.use_bvh);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Off: every ray tests every primitive (brute force). Compare Mrays/s.");
-    ImGui::SliderInt("Preview 1/N resolution", &rs_.preview_divisor, 1, 16);
+    ImGui::SliderInt("Preview 1/N size", &rs_.preview_divisor, 1, 16);
+    ImGui::PopItemWidth();
     ImGui::End();
 }
 
 void App::panel_stats() {
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 290, 30), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(280, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 530), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Statistics", &panels_.stats)) {
         ImGui::End();
         return;

@@ -5,6 +5,7 @@
 
 #include "engine/editor/manipulate.h"
 #include "ui/app.h"
+#include "ui/panels/scene_panels.h"
 
 namespace ptcr::ui {
 
@@ -13,21 +14,22 @@ const char* kToneMaps[] = {"None (clamp)", "Reinhard", "ACES fitted", "Khronos P
 }
 
 void App::panel_camera() {
-    ImGui::SetNextWindowPos(ImVec2(10, 420), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(320, 26), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Camera", &panels_.camera)) {
         ImGui::End();
         return;
     }
+    ImGui::PushItemWidth(150);
     float fov = static_cast<float>(cam_.vfov_deg);
     if (ImGui::SliderFloat("Vertical FOV", &fov, 5.0f, 120.0f, "%.1f deg")) cam_.vfov_deg = fov;
     float fstop = static_cast<float>(cam_.fstop);
-    if (ImGui::SliderFloat("f-stop (0 = pinhole)", &fstop, 0.0f, 32.0f, fstop > 0 ? "f/%.1f" : "pinhole"))
+    if (ImGui::SliderFloat("f-stop", &fstop, 0.0f, 32.0f, fstop > 0 ? "f/%.1f" : "pinhole"))
         cam_.fstop = std::max(0.0f, fstop);
     float focus = static_cast<float>(cam_.focus_distance > 0 ? cam_.focus_distance : cam_.distance());
     if (ImGui::DragFloat("Focus distance", &focus, 0.01f * std::max(0.1f, focus), 1e-3f, 1e6f, "%.3f"))
         cam_.focus_distance = std::max(1e-3f, focus);
-    ImGui::Checkbox("Autofocus (centre)", &autofocus_);
+    ImGui::Checkbox("Autofocus", &autofocus_);
     ImGui::TextDisabled("Ctrl+click: focus on a point");
     float speed = static_cast<float>(cam_.fly_speed);
     if (ImGui::DragFloat("Fly speed", &speed, 0.01f * std::max(0.1f, speed), 1e-3f, 1e5f, "%.2f /s"))
@@ -44,23 +46,26 @@ void App::panel_camera() {
     const Vec3d e = cam_.eye(), t = cam_.target();
     ImGui::TextDisabled("eye %.2f %.2f %.2f", e.x, e.y, e.z);
     ImGui::TextDisabled("target %.2f %.2f %.2f", t.x, t.y, t.z);
+    ImGui::PopItemWidth();
     ImGui::End();
 }
 
 void App::panel_display() {
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 290, 330), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(280, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 378), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Display", &panels_.display)) {
         ImGui::End();
         return;
     }
+    ImGui::PushItemWidth(150);
     ImGui::SliderFloat("Exposure (EV)", &disp_.exposure_ev, -10.0f, 10.0f, "%+.2f");
     int tm = static_cast<int>(disp_.tonemap);
     if (ImGui::Combo("Tone mapping", &tm, kToneMaps, IM_ARRAYSIZE(kToneMaps))) disp_.tonemap = static_cast<ToneMap>(tm);
     ImGui::Checkbox("Dither", &disp_.dither);
     ImGui::TextDisabled("Display changes never restart rendering.");
     ImGui::TextDisabled("Denoising: not yet.");
+    ImGui::PopItemWidth();
     ImGui::End();
 }
 
@@ -95,25 +100,44 @@ void App::panel_help() {
 }
 
 void App::panel_scene() {
-    // TODO(editor): call the scene panels of ui/panels/scene_panels.h (outline, object
-    // inspector, material editor, lights, sky/sun/background/fog) here once that header exists.
+    // The scene panels (ui/panels/, the editor's): they edit the document through edit steps,
+    // and sync_render() picks the changes up from Document::version().
+    // Their windows get a place in the layout here, on first use: left column, then beside it.
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 290, 480), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(280, 220), ImGuiCond_FirstUseEver);
-    if (!ImGui::Begin("Objects", &panels_.scene)) {
-        ImGui::End();
-        return;
+    auto place = [&](float x, float y, float w, float h) {
+        ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(w, std::min(h, io.DisplaySize.y - y - 10)), ImGuiCond_FirstUseEver);
+    };
+    if (panels_.outline) {
+        place(10, 26, 300, 250);
+        OutlineActions actions;
+        draw_outline_panel(*doc_, &panels_.outline, &actions);
+        if (actions.view_camera >= 0 && actions.view_camera < static_cast<int>(doc_->scene().cameras.size()))
+            cam_.reset(doc_->scene().cameras[static_cast<size_t>(actions.view_camera)]);
+        if (actions.frame_selection) frame_selection();
     }
-    const auto& objects = doc_->scene().objects;
-    for (size_t i = 0; i < objects.size(); ++i) {
-        std::string label = (objects[i].name.empty() ? "object " + std::to_string(i) : objects[i].name) + "##" + std::to_string(i);
-        if (ImGui::Selectable(label.c_str(), doc_->selected() == static_cast<int>(i))) doc_->select(static_cast<int>(i));
+    if (panels_.inspector) {
+        place(10, 284, 300, 340);
+        draw_inspector_panel(*doc_, &panels_.inspector);
     }
-    ImGui::End();
+    if (panels_.material) {
+        place(320, 26, 340, 560);
+        draw_material_panel(*doc_, &panels_.material);
+    }
+    if (panels_.lights) {
+        place(670, 26, 300, 400);
+        draw_lights_panel(*doc_, &panels_.lights);
+    }
+    if (panels_.environment) {
+        place(670, 26, 300, 420);
+        draw_environment_panel(*doc_, &panels_.environment);
+    }
 }
 
 void App::panel_messages() {
-    if (messages_.empty() && !load_) return;
+    // Shown while loading, for a few seconds after a message, and until errors are dismissed.
+    const double age = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_message_time_).count();
+    if (messages_.empty() || (!load_ && !unread_error_ && age > 6.0)) return;
     const ImGuiIO& io = ImGui::GetIO();
     ImGui::SetNextWindowPos(ImVec2(330, io.DisplaySize.y - 130), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(600, 110), ImGuiCond_FirstUseEver);
@@ -127,7 +151,10 @@ void App::panel_messages() {
         else ImGui::TextUnformatted(text.c_str());
     }
     if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
-    if (ImGui::Button("Clear")) messages_.clear();
+    if (ImGui::Button("Dismiss")) {
+        messages_.clear();
+        unread_error_ = false;
+    }
     ImGui::End();
 }
 

@@ -147,7 +147,7 @@ void RenderController::worker_loop() {
     if (worker_nice_ > 0)
         static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_));
     std::unique_ptr<RenderSession> session;
-    int stage = -1;  // 0: preview, 1: full resolution
+    int stage = -1;  // index into `divisors`; the last is the full resolution
     uint64_t active_serial = ~uint64_t(0);
     uint64_t shown_passes = 0;
     std::shared_ptr<const RenderScene> scene;
@@ -163,16 +163,20 @@ void RenderController::worker_loop() {
         session->wait();
         session.reset();
     };
+    // The stages of a restart: 1/N resolution, 1/(N/4)... (each a quick single pass), then the
+    // full resolution refining up to the limits.
+    std::vector<int> divisors;
     auto start_stage = [&](int s) {
-        const int div = s == 0 ? std::max(1, req.settings.preview_divisor) : 1;
+        const int div = divisors[static_cast<size_t>(s)];
+        const bool last = s + 1 == static_cast<int>(divisors.size());
         RenderSettings rs;
         rs.width = std::max(1, req.width / div);
         rs.height = std::max(1, req.height / div);
         rs.seed = req.settings.seed;
         rs.threads = req.settings.threads;
         rs.integrator = req.settings.integrator;
-        if (s == 0) {
-            rs.spp = std::max<uint64_t>(1, req.settings.preview_spp);
+        if (!last) {
+            rs.spp = s == 0 ? std::max<uint64_t>(1, req.settings.preview_spp) : 1;
             rs.max_pass_spp = static_cast<uint32_t>(rs.spp);
         } else {
             rs.spp = req.settings.max_spp;
@@ -238,7 +242,10 @@ void RenderController::worker_loop() {
                     continue;
                 }
             }
-            start_stage(req.settings.preview_divisor > 1 ? 0 : 1);
+            divisors.clear();
+            for (int d = std::max(1, req.settings.preview_divisor); d > 1; d /= 4) divisors.push_back(d);
+            divisors.push_back(1);
+            start_stage(0);
         }
         if (!session) continue;
 
@@ -251,7 +258,7 @@ void RenderController::worker_loop() {
             std::lock_guard<std::mutex> lock(mutex_);
             image_.film = std::move(snap);
             ++image_.serial;
-            image_.preview = stage == 0;
+            image_.preview = stage + 1 < static_cast<int>(divisors.size());
             image_.scene_version = scene_version;
             image_.request = active_serial;
             stats_.spp = image_.film->min_spp;
@@ -264,7 +271,7 @@ void RenderController::worker_loop() {
         {
             std::lock_guard<std::mutex> lock(mutex_);
             stats_.rendering = running;
-            if (stage == 1) {
+            if (stage + 1 == static_cast<int>(divisors.size())) {
                 stats_.passes = p.passes;
                 stats_.seconds = p.seconds;
                 stats_.mrays_per_s = p.seconds > 0.0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
@@ -272,9 +279,9 @@ void RenderController::worker_loop() {
             }
         }
         if (!running) {
-            if (stage == 0) {
+            if (stage + 1 < static_cast<int>(divisors.size())) {
                 stop_session();
-                start_stage(1);
+                start_stage(stage + 1);
             } else {
                 std::lock_guard<std::mutex> lock(mutex_);
                 stats_.finished = p.finished;

@@ -32,8 +32,8 @@ struct ViewRenderSettings {
     IntegratorSettings integrator;
     bool use_bvh = true;
     uint64_t seed = 0;
-    int preview_divisor = 8;      ///< the preview renders at 1/N resolution
-    uint64_t preview_spp = 2;
+    int preview_divisor = 8;      ///< the first preview renders at 1/N resolution, then 1/(N/4)...
+    uint64_t preview_spp = 2;     ///< samples per pixel of the first preview
     bool operator==(const ViewRenderSettings& o) const;
 };
 
