@@ -459,6 +459,44 @@ TEST_CASE("editor: dirty follows the saved state; save then load round-trips edi
     CHECK(doc.path() == p.string());
 }
 
+TEST_CASE("editor: save leaves out the meshes of deleted objects", "[editor]") {
+    Document doc(make_cornell_box());
+    const SceneDesc& s = doc.scene();
+    // Find an object whose mesh nobody else uses, and remember the others' mesh names.
+    int victim = -1;
+    for (size_t i = 0; i < s.objects.size() && victim < 0; ++i) {
+        int users = 0;
+        for (const ObjectDesc& o : s.objects) users += o.mesh == s.objects[i].mesh;
+        if (s.objects[i].mesh >= 0 && users == 1) victim = static_cast<int>(i);
+    }
+    REQUIRE(victim >= 0);
+    const std::string victim_mesh = s.meshes[static_cast<size_t>(s.objects[static_cast<size_t>(victim)].mesh)].name;
+    doc.delete_object(victim);
+    std::vector<std::string> mesh_of_object;
+    for (const ObjectDesc& o : s.objects) mesh_of_object.push_back(o.mesh >= 0 ? s.meshes[static_cast<size_t>(o.mesh)].name : "");
+    const size_t meshes_in_memory = s.meshes.size();
+    const Vec3* first_data = s.meshes.front().positions.data();
+
+    fs::path p = temp_file("compacted");
+    Diagnostics diag;
+    REQUIRE(doc.save(p.string(), diag));
+    LoadResult back = load_native_scene(p.string());
+    REQUIRE(back.scene);
+    CHECK(back.scene->meshes.size() == meshes_in_memory - 1);
+    for (const MeshDesc& m : back.scene->meshes) CHECK(m.name != victim_mesh);
+    REQUIRE(back.scene->objects.size() == mesh_of_object.size());
+    for (size_t i = 0; i < mesh_of_object.size(); ++i) {
+        const ObjectDesc& o = back.scene->objects[i];
+        CHECK((o.mesh >= 0 ? back.scene->meshes[static_cast<size_t>(o.mesh)].name : "") == mesh_of_object[i]);
+    }
+    // The document keeps every mesh, in place, and the deletion can still be undone.
+    CHECK(doc.scene().meshes.size() == meshes_in_memory);
+    CHECK(doc.scene().meshes.front().positions.data() == first_data);
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().objects[static_cast<size_t>(victim)].mesh >= 0);
+    fs::remove(p);
+}
+
 // The environment and interior-medium fields are new in the scene contract; the native format
 // learns them on the lights/media branches. Expected to pass once those are merged (then drop
 // the [!mayfail] tag).

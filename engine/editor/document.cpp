@@ -291,8 +291,58 @@ std::vector<int> Document::import_scene(SceneDesc other) {
 }
 
 bool Document::save(const std::string& path, Diagnostics& diagnostics) {
+    // Meshes and images no object or texture uses any more (deleted objects keep theirs for
+    // undo) are not written: they are moved into a compacted scene for the save, then back.
+    const size_t nm = scene_.meshes.size(), ni = scene_.images.size();
+    std::vector<char> mesh_used(nm, 0), image_used(ni, 0);
+    for (const ObjectDesc& o : scene_.objects)
+        if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < nm) mesh_used[static_cast<size_t>(o.mesh)] = 1;
+    for (const TextureDesc& t : scene_.textures)
+        if (t.image >= 0 && static_cast<size_t>(t.image) < ni) image_used[static_cast<size_t>(t.image)] = 1;
+    if (scene_.background.image >= 0 && static_cast<size_t>(scene_.background.image) < ni)
+        image_used[static_cast<size_t>(scene_.background.image)] = 1;
+    const bool compact = std::find(mesh_used.begin(), mesh_used.end(), 0) != mesh_used.end() ||
+                         std::find(image_used.begin(), image_used.end(), 0) != image_used.end();
+
     std::string warnings;
-    std::optional<std::string> err = save_native_scene(scene_, path, &warnings);
+    std::optional<std::string> err;
+    if (!compact) {
+        err = save_native_scene(scene_, path, &warnings);
+    } else {
+        SceneDesc out;
+        out.name = scene_.name;
+        out.materials = scene_.materials;
+        out.objects = scene_.objects;
+        out.cameras = scene_.cameras;
+        out.textures = scene_.textures;
+        out.lights = scene_.lights;
+        out.background = scene_.background;
+        out.sun = scene_.sun;
+        out.fog = scene_.fog;
+        out.settings = scene_.settings;
+        std::vector<int32_t> mesh_map(nm, -1), image_map(ni, -1);
+        for (size_t i = 0; i < nm; ++i)
+            if (mesh_used[i]) {
+                mesh_map[i] = static_cast<int32_t>(out.meshes.size());
+                out.meshes.push_back(std::move(scene_.meshes[i]));
+            }
+        for (size_t i = 0; i < ni; ++i)
+            if (image_used[i]) {
+                image_map[i] = static_cast<int32_t>(out.images.size());
+                out.images.push_back(std::move(scene_.images[i]));
+            }
+        auto remap = [](int32_t id, const std::vector<int32_t>& map) {
+            return id >= 0 && static_cast<size_t>(id) < map.size() ? map[static_cast<size_t>(id)] : id;
+        };
+        for (ObjectDesc& o : out.objects) o.mesh = remap(o.mesh, mesh_map);
+        for (TextureDesc& t : out.textures) t.image = remap(t.image, image_map);
+        out.background.image = remap(out.background.image, image_map);
+        err = save_native_scene(out, path, &warnings);
+        for (size_t i = 0; i < nm; ++i)
+            if (mesh_map[i] >= 0) scene_.meshes[i] = std::move(out.meshes[static_cast<size_t>(mesh_map[i])]);
+        for (size_t i = 0; i < ni; ++i)
+            if (image_map[i] >= 0) scene_.images[i] = std::move(out.images[static_cast<size_t>(image_map[i])]);
+    }
     if (err) {
         diagnostics.error({path, 0}, *err);
         return false;

@@ -147,8 +147,10 @@ public:
     /// all indices remapped. Background, sun, fog and settings of `other` are ignored. Returns
     /// the new object indices.
     std::vector<int> import_scene(SceneDesc other);
-    /// Writes the native JSON scene (engine/loaders/native_scene.h, atomic). On success the
-    /// document takes `path` and is no longer dirty; failures and warnings go to `diagnostics`.
+    /// Writes the native JSON scene (engine/loaders/native_scene.h, atomic). Meshes and images
+    /// nothing uses any more (kept in memory for undo) are left out of the file, indices
+    /// remapped. On success the document takes `path` and is no longer dirty; failures and
+    /// warnings go to `diagnostics`.
     bool save(const std::string& path, Diagnostics& diagnostics);
 
 private:

@@ -81,7 +81,6 @@ void fog_editor(Document& doc, FogDesc& fog) {
 
 void draw_environment_panel(Document& doc, bool* open) {
     close_idle_edit(doc);
-    ImGui::SetNextWindowSize(ImVec2(320, 480), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Environment", open)) {
         ImGui::End();
         return;

@@ -109,7 +109,6 @@ void material_editor(Document& doc, int object) {
 
 void draw_inspector_panel(Document& doc, bool* open) {
     close_idle_edit(doc);
-    ImGui::SetNextWindowSize(ImVec2(320, 260), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Inspector", open)) {
         ImGui::End();
         return;

@@ -75,7 +75,6 @@ void light_editor(Document& doc, LightDesc& l) {
 
 void draw_lights_panel(Document& doc, bool* open) {
     close_idle_edit(doc);
-    ImGui::SetNextWindowSize(ImVec2(320, 360), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Lights", open)) {
         ImGui::End();
         return;

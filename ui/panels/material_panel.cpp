@@ -155,7 +155,6 @@ void section_sheen(Document& doc, MaterialDesc& m) {
 
 void draw_material_panel(Document& doc, bool* open) {
     close_idle_edit(doc);
-    ImGui::SetNextWindowSize(ImVec2(340, 520), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Material", open)) {
         ImGui::End();
         return;

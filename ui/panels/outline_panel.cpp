@@ -25,6 +25,11 @@ void rename_field(Document& doc, std::string& name) {
 
 void object_rows(Document& doc, OutlineActions* actions) {
     SceneDesc& s = doc.scene_for_edit();
+    // Scroll to the selection when it changed elsewhere (a click in the view).
+    ImGuiStorage* st = ImGui::GetStateStorage();
+    const ImGuiID seen_key = ImGui::GetID("seen selection");
+    const bool selection_changed = st->GetInt(seen_key, -1) != doc.selected();
+    st->SetInt(seen_key, doc.selected());
     for (size_t i = 0; i < s.objects.size(); ++i) {
         const int id = static_cast<int>(i);
         ImGui::PushID(id);
@@ -37,6 +42,7 @@ void object_rows(Document& doc, OutlineActions* actions) {
                                                                      : "";
         std::string label = display_name(s.objects[i].name, "object", i) + shape;
         if (ImGui::Selectable(label.c_str(), doc.selected() == id)) doc.select(id);
+        if (selection_changed && doc.selected() == id && !ImGui::IsItemVisible()) ImGui::SetScrollHereY(0.5f);
         bool removed = false;
         if (ImGui::BeginPopupContextItem("object menu")) {
             doc.select(id);
@@ -111,7 +117,6 @@ void camera_rows(Document& doc, OutlineActions* actions) {
 
 void draw_outline_panel(Document& doc, bool* open, OutlineActions* actions) {
     close_idle_edit(doc);
-    ImGui::SetNextWindowSize(ImVec2(280, 360), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Outline", open)) {
         ImGui::End();
         return;

@@ -3,7 +3,8 @@
 // edits the document only through its edit steps (engine/editor/document.h), so every widget
 // interaction is one undo step and the renderer sees live changes through Document::version().
 // Call them between ImGui::NewFrame and ImGui::Render; `open` (optional) is the window's close
-// button state.
+// button state. The caller places and sizes the windows (ImGui::SetNextWindowPos / Size before
+// each call); the panels never override that.
 #include "engine/editor/document.h"
 
 namespace ptcr::ui {
