@@ -6,9 +6,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <string>
 
 #include "engine/builtin_scenes.h"
 #include "engine/editor/document.h"
+#include "engine/editor/material_slots.h"
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
 
@@ -44,6 +46,35 @@ public:
         io.MouseDown[0] = down;
     }
 };
+
+/// Opens every collapsing header and tree node of the panels (their open state lives in the
+/// windows' ImGui storage, keyed like the panels key them), so that drawing reaches every widget.
+void open_everything(const Document& doc) {
+    ImGuiStorage* st = nullptr;
+    ImGui::Begin("Outline");
+    st = ImGui::GetStateStorage();
+    for (const char* id : {"###objects", "###lights", "###cameras", "Environment"}) st->SetInt(ImGui::GetID(id), 1);
+    ImGui::End();
+    const int sel = doc.selected();
+    if (sel < 0) return;
+    const int mat = doc.scene().objects[static_cast<size_t>(sel)].material;
+    ImGui::Begin("Material");
+    st = ImGui::GetStateStorage();
+    ImGui::PushID(mat);
+    for (const char* title : {"Base", "Metal / roughness", "Emission", "Alpha", "Specular", "Transmission / volume",
+                              "Interior medium", "Clearcoat", "Sheen"}) {
+        st->SetInt(ImGui::GetID(title), 1);
+        ImGui::PushID(title);
+        for (const TextureSlotInfo& info : kTextureSlots) {
+            ImGui::PushID(info.label);
+            st->SetInt(ImGui::GetID((std::string("###") + info.label).c_str()), 1);
+            ImGui::PopID();
+        }
+        ImGui::PopID();
+    }
+    ImGui::PopID();
+    ImGui::End();
+}
 
 void draw_all_panels(Document& doc) {
     draw_outline_panel(doc);
@@ -96,13 +127,44 @@ TEST_CASE("editor panels: drawing never modifies the document", "[editor][panels
         const int n = static_cast<int>(doc.scene().objects.size());
         for (int sel = -1; sel < n; ++sel) {
             doc.select(sel);
-            for (int f = 0; f < 3; ++f) gui.frame([&] { draw_all_panels(doc); });
+            for (int f = 0; f < 3; ++f)
+                gui.frame([&] {
+                    open_everything(doc);
+                    draw_all_panels(doc);
+                });
         }
         CHECK(doc.version() == v0);
         CHECK(doc.undo_steps() == 0);
         CHECK_FALSE(doc.dirty());
         CHECK_FALSE(doc.edit_open());
     }
+}
+
+TEST_CASE("editor panels: opening every section reaches every widget", "[editor][panels]") {
+    // Guards the test above: its open_everything() must really open the material sections.
+    HeadlessImGui gui;
+    Document doc(make_busy_scene());
+    doc.select(0);
+    auto content_height = [&] {
+        // Appending to a window later in the same frame continues below its content.
+        ImGui::Begin("Material");
+        float y = ImGui::GetCursorPosY();
+        ImGui::End();
+        return y;
+    };
+    float closed = 0.0f, opened = 0.0f;
+    gui.frame([&] {
+        draw_material_panel(doc);
+        closed = content_height();
+    });
+    for (int f = 0; f < 2; ++f)
+        gui.frame([&] {
+            open_everything(doc);
+            draw_material_panel(doc);
+            opened = content_height();
+        });
+    CHECK(opened > 3.0f * closed);
+    CHECK(doc.undo_steps() == 0);
 }
 
 TEST_CASE("editor panels: a slider drag is one undo step and live every frame", "[editor][panels]") {
