@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "engine/editor/manipulate.h"
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
 
@@ -113,6 +114,27 @@ void camera_rows(Document& doc, OutlineActions* actions) {
     }
 }
 
+void add_primitive_buttons(Document& doc, const OutlineActions* actions) {
+    CameraDesc cam;
+    if (actions && actions->view) cam = *actions->view;
+    else if (!doc.scene().cameras.empty()) cam = doc.scene().cameras.front();
+    const double aspect = actions ? actions->view_aspect : 0.0;
+    ImGui::TextUnformatted("Add");
+    const struct {
+        const char* label;
+        ObjectDesc (*make)(const CameraDesc&, double, std::string);
+        const char* name;
+    } kinds[] = {{"Sphere", make_sphere_object, "sphere"}, {"Box", make_box_object, "box"}, {"Quad", make_quad_object, "quad"}};
+    for (const auto& k : kinds) {
+        ImGui::SameLine();
+        if (ImGui::Button(k.label)) {
+            std::string name = k.name + std::string(" ") + std::to_string(doc.scene().objects.size());
+            doc.add_object(k.make(cam, aspect, name), diffuse_material(name + " material", Vec3(0.8f)));
+        }
+    }
+    help_tooltip("placed in front of the camera, with a new grey diffuse material");
+}
+
 }  // namespace
 
 void draw_outline_panel(Document& doc, bool* open, OutlineActions* actions) {
@@ -121,6 +143,7 @@ void draw_outline_panel(Document& doc, bool* open, OutlineActions* actions) {
         ImGui::End();
         return;
     }
+    add_primitive_buttons(doc, actions);
     SceneDesc& s = doc.scene_for_edit();
     const ImGuiTreeNodeFlags open_flags = ImGuiTreeNodeFlags_DefaultOpen;
     std::string title = "Objects (" + std::to_string(s.objects.size()) + ")###objects";

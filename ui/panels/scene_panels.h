@@ -9,14 +9,21 @@
 
 namespace ptcr::ui {
 
-/// What the outline asks the viewer to do (things the document does not own).
+/// Between the outline and the viewer: what the viewer tells it (inputs) and what the outline
+/// asks the viewer to do (outputs: things the document does not own).
 struct OutlineActions {
+    // Inputs. With `view` set, "Add sphere / box / quad" place new primitives in front of it
+    // (engine/editor/manipulate.h); otherwise in front of the scene's first camera.
+    const CameraDesc* view = nullptr;
+    double view_aspect = 0.0;  ///< width / height of the view (0 = the camera's own or 1)
+    // Outputs.
     int view_camera = -1;          ///< double-clicked scene camera: look through it
     bool frame_selection = false;  ///< "Frame" in an object's context menu
 };
 
 /// Objects, lights, cameras, sky and fog as a tree. Click selects; checkbox toggles
-/// visibility; right-click: rename, duplicate, delete (lights and cameras: rename, delete).
+/// visibility; right-click: rename, frame, duplicate, delete (lights and cameras: rename,
+/// delete). Buttons add spheres, boxes and quads (each with its own new material).
 void draw_outline_panel(Document& doc, bool* open = nullptr, OutlineActions* actions = nullptr);
 /// The selected object: name, translate / rotate (XYZ Euler degrees) / scale decomposed from
 /// and recomposed into its transform, material assignment, "New material", visibility.
