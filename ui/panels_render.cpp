@@ -75,7 +75,7 @@ void App::panel_stats() {
     else ImGui::Text("Invalid samples: 0");
     ImGui::Text("First image after a change: %.1f ms", s.first_image_ms);
     ImGui::Text("Last bake %.2f s%s", s.last_bake_seconds, s.baking ? "  (baking now)" : "");
-    ImGui::Text("State: %s", s.baking ? "baking" : s.paused ? "paused" : s.finished ? "finished" : s.rendering ? "rendering" : "idle");
+    ImGui::Text("State: %s", s.baking ? "baking" : s.paused ? "paused" : s.finished ? "finished" : s.rendering ? "rendering" : "starting the next stage");
     if (auto scene = ctrl_.baked_scene())
         ImGui::Text("%zu triangles, %zu spheres, %zu lights", scene->triangle_count(), scene->sphere_count(), scene->lights().size());
     ImGui::End();

@@ -249,8 +249,9 @@ void RenderController::worker_loop() {
         }
         if (!session) continue;
 
-        const RenderProgress p = session->progress();
+        // running() first: once it reads false, the progress read after it is final.
         const bool running = session->running();
+        const RenderProgress p = session->progress();
         if (p.passes != shown_passes) {
             shown_passes = p.passes;
             auto snap = std::make_shared<FilmSnapshot>(session->snapshot());
