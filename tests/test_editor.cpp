@@ -178,6 +178,14 @@ TEST_CASE("editor: labels, nesting, empty and cancelled edits", "[editor]") {
     CHECK(doc.redo_label() == "Outer");
     CHECK(test::fingerprint(doc.scene()) == before);
 
+    doc.set_edit_tag(7);  // no open step: ignored
+    CHECK(doc.edit_tag() == 0);
+    doc.begin_edit("Tagged");
+    doc.set_edit_tag(7);
+    CHECK(doc.edit_tag() == 7);
+    doc.end_edit(ChangeKind::None);
+    CHECK(doc.edit_tag() == 0);
+
     doc.begin_edit("Cancelled");
     doc.scene_for_edit().lights.push_back(LightDesc{});
     doc.update_edit(ChangeKind::Lighting);

@@ -240,3 +240,49 @@ TEST_CASE("editor panels: a checkbox click is one undo step", "[editor][panels]"
     REQUIRE(doc.undo());
     CHECK(doc.scene().objects[0].visible == vis0);
 }
+
+TEST_CASE("editor panels: typing a name then clicking a checkbox gives two undo steps", "[editor][panels]") {
+    HeadlessImGui gui;
+    Document doc(make_cornell_box());
+    const std::string name0 = doc.scene().objects[0].name;
+    const bool vis0 = doc.scene().objects[0].visible;
+    ImVec2 text_lo, text_hi, box_lo, box_hi;
+    auto draw = [&] {
+        ImGui::SetNextWindowPos(ImVec2(10, 10));
+        ImGui::SetNextWindowSize(ImVec2(400, 200));
+        ImGui::Begin("test");
+        edit_text(doc, "Name", doc.scene_for_edit().objects[0].name, ChangeKind::Metadata);
+        text_lo = ImGui::GetItemRectMin();
+        text_hi = ImGui::GetItemRectMax();
+        edit_bool(doc, "Visible", doc.scene_for_edit().objects[0].visible, ChangeKind::Geometry);
+        box_lo = ImGui::GetItemRectMin();
+        box_hi = ImGui::GetItemRectMax();
+        ImGui::End();
+    };
+    auto click = [&](float x, float y) {
+        gui.mouse(x, y, false);
+        gui.frame(draw);
+        gui.mouse(x, y, true);
+        gui.frame(draw);
+        gui.mouse(x, y, false);
+        gui.frame(draw);
+    };
+    gui.mouse(0, 0, false);
+    gui.frame(draw);
+    click(0.5f * (text_lo.x + text_hi.x), 0.5f * (text_lo.y + text_hi.y));
+    ImGui::GetIO().AddInputCharacter('Q');
+    gui.frame(draw);
+    CHECK(doc.scene().objects[0].name == name0 + "Q");
+    CHECK(doc.edit_open());  // still typing
+    click(box_lo.x + 0.25f * (box_hi.y - box_lo.y), 0.5f * (box_lo.y + box_hi.y));
+    gui.frame(draw);
+    CHECK_FALSE(doc.edit_open());
+    CHECK(doc.scene().objects[0].visible == !vis0);
+    CHECK(doc.undo_steps() == 2);
+    CHECK(doc.undo_label() == "Visible");
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().objects[0].visible == vis0);
+    CHECK(doc.scene().objects[0].name == name0 + "Q");
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().objects[0].name == name0);
+}

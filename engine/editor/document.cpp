@@ -121,6 +121,7 @@ void Document::push_undo(Entry e) {
 
 void Document::begin_edit(std::string label) {
     if (edit_depth_++ > 0) return;  // nested: joins the open step
+    edit_tag_ = 0;
     open_ = Entry{};
     open_.label = std::move(label);
     open_.snapshot = snapshot();

@@ -113,6 +113,10 @@ public:
     /// Restores the state from before begin_edit and closes the step without an undo entry.
     void cancel_edit();
     bool edit_open() const { return edit_depth_ > 0; }
+    /// An opaque tag naming who opened the current step (the UI uses widget ids, so that an
+    /// edit of another widget starts a new step instead of joining). 0 when no step is open.
+    void set_edit_tag(uint64_t tag) { if (edit_open()) edit_tag_ = tag; }
+    uint64_t edit_tag() const { return edit_open() ? edit_tag_ : 0; }
     /// A view-only change (no undo step, not dirty): bumps version() with `kind`.
     void notify(ChangeKind kind);
 
@@ -186,6 +190,7 @@ private:
 
     // The open edit step.
     int edit_depth_ = 0;
+    uint64_t edit_tag_ = 0;
     Entry open_;
     ChangeKind open_signalled_ = ChangeKind::None;  ///< kinds already announced by update_edit
     int open_merge_object_ = -1;

@@ -59,6 +59,8 @@ bool edit_scalar(Document& doc, const char* label, T& field, ChangeKind kind, T 
 
 }  // namespace
 
+uint64_t widget_tag(const char* label) { return 0x100000000ull | ImGui::GetID(label); }
+
 void close_idle_edit(Document& doc) {
     if (doc.edit_open() && !ImGui::IsAnyItemActive()) doc.end_edit(ChangeKind::None);
 }

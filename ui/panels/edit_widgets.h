@@ -15,8 +15,9 @@
 
 namespace ptcr::ui {
 
-/// Closes the panels' open edit step once no widget is active. Every draw_*_panel calls it;
-/// the viewer may call it once per frame too (harmless).
+/// Closes the open edit step once no widget is active. Every draw_*_panel calls it; the viewer
+/// may call it once per frame too. Code outside the panels must therefore not keep a step open
+/// across frames (object drags use Document::set_object_transform merging instead).
 void close_idle_edit(Document& doc);
 
 /// An ImGui label without its "##id" suffix (for undo labels).
@@ -28,10 +29,20 @@ inline std::string visible_label(const char* label) {
 
 /// Assigns `value` to `field` inside an edit step labelled `undo_label` (opened if needed) and
 /// signals `kind`. Returns true when the value differed.
+/// The edit-step tag of a widget labelled `label` in the current ImGui ID scope.
+uint64_t widget_tag(const char* label);
+
+/// A step opened by another widget (e.g. a name still being typed when a checkbox is clicked)
+/// is closed first, so that each widget interaction is its own undo step.
 template <class T>
 bool assign_field(Document& doc, T& field, const T& value, ChangeKind kind, const char* undo_label) {
     if (field == value) return false;
-    if (!doc.edit_open()) doc.begin_edit(visible_label(undo_label));
+    const uint64_t tag = widget_tag(undo_label);
+    if (doc.edit_open() && doc.edit_tag() != tag) doc.end_edit(ChangeKind::None);
+    if (!doc.edit_open()) {
+        doc.begin_edit(visible_label(undo_label));
+        doc.set_edit_tag(tag);
+    }
     field = value;
     doc.update_edit(kind);
     return true;

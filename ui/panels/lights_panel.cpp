@@ -65,7 +65,10 @@ void light_editor(Document& doc, LightDesc& l) {
         edit_angle_rad(doc, "Outer cone", l.outer_cone, kLight, 0.0f, 90.0f);
         if (l.inner_cone > l.outer_cone) {
             // Clamped while the user edits a cone; a file's value is only flagged.
-            if (doc.edit_open()) assign_field(doc, l.inner_cone, l.outer_cone, kLight, "Inner cone");
+            if (doc.edit_open()) {  // joins the cone edit's own step
+                l.inner_cone = l.outer_cone;
+                doc.update_edit(kLight);
+            }
             warning_text("The inner cone must not be wider than the outer cone (clamped on edit).");
         }
     }
