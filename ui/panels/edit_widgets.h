@@ -78,6 +78,8 @@ bool edit_enum(Document& doc, const char* label, E& field, ChangeKind kind, cons
     return changed;
 }
 
+/// A wrapped explanatory note in the disabled-text colour.
+void note_text(const std::string& text);
 /// A yellow warning line (for clamped or suspicious values).
 void warning_text(const std::string& text);
 /// Hover help on the previous item.

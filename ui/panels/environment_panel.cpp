@@ -41,7 +41,7 @@ void background_editor(Document& doc, BackgroundDesc& b, const SceneDesc& s) {
             edit_color(doc, "Tint", b.color, kEnv, true, 1e3f);
             edit_float(doc, "Intensity", b.intensity, kEnv, 0.0f, 1e6f, 0.01f, "%.4g");
             edit_float(doc, "Rotation", b.rotation_deg, kEnv, -360.0f, 360.0f, 0.5f, "%.1f deg");
-            if (!s.sun.enabled) ImGui::TextDisabled("(the sky is lit by the sun direction below even when the sun is off)");
+            if (!s.sun.enabled) note_text("the sky is lit by the sun direction below even when the sun is off");
             break;
     }
 }
@@ -58,9 +58,9 @@ void sun_editor(Document& doc, SunDesc& sun, const BackgroundDesc& b) {
     help_tooltip("W/m^2 on a surface facing the sun, per unit of colour");
     edit_bool(doc, "Colour from sky model", sun.from_sky, kEnv);
     if (sun.from_sky && b.kind != BackgroundDesc::Kind::Sky)
-        ImGui::TextDisabled("(only with a sky background; otherwise colour and irradiance are used as is)");
+        note_text("only with a sky background; otherwise colour and irradiance are used as is");
     else if (sun.from_sky)
-        ImGui::TextDisabled("(colour and irradiance act as tint and scale of the sky's sun)");
+        note_text("colour and irradiance act as tint and scale of the sky's sun");
 }
 
 void fog_editor(Document& doc, FogDesc& fog) {

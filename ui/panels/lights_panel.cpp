@@ -96,7 +96,7 @@ void draw_lights_panel(Document& doc, bool* open) {
             doc.end_edit(kLight);
         }
     }
-    if (s.lights.empty()) ImGui::TextDisabled("No punctual lights (emissive surfaces, sky and sun light the scene).");
+    if (s.lights.empty()) note_text("No punctual lights (emissive surfaces, sky and sun light the scene).");
     for (size_t i = 0; i < s.lights.size(); ++i) {
         ImGui::PushID(static_cast<int>(i));
         std::string title = (s.lights[i].name.empty() ? "light " + std::to_string(i) : s.lights[i].name) + "###light";

@@ -98,7 +98,7 @@ void section_alpha(Document& doc, MaterialDesc& m) {
     edit_enum(doc, "Alpha mode", m.alpha_mode, kMat, modes, 3);
     edit_float(doc, "Alpha", m.alpha, kMat, 0.0f, 1.0f);
     if (m.alpha_mode == AlphaMode::Mask) edit_float(doc, "Alpha cutoff", m.alpha_cutoff, kMat, 0.0f, 1.0f);
-    if (m.alpha_mode == AlphaMode::Opaque && m.alpha < 1.0f) ImGui::TextDisabled("(alpha is ignored when opaque)");
+    if (m.alpha_mode == AlphaMode::Opaque && m.alpha < 1.0f) note_text("alpha is ignored when opaque");
 }
 
 void section_specular(Document& doc, MaterialDesc& m) {
