@@ -3,6 +3,7 @@
 // per drag or click while the renderer sees every frame of a drag.
 #include <imgui.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
@@ -285,4 +286,48 @@ TEST_CASE("editor panels: typing a name then clicking a checkbox gives two undo 
     CHECK(doc.scene().objects[0].name == name0 + "Q");
     REQUIRE(doc.undo());
     CHECK(doc.scene().objects[0].name == name0);
+}
+
+TEST_CASE("editor panels: dragging a rotation through 90 degrees does not jump", "[editor][panels]") {
+    HeadlessImGui gui;
+    Document doc(make_cornell_box());
+    doc.scene_for_edit().objects[0].transform = compose_trs({1, 2, 3}, {0, 80, 0}, {1, 1, 1});
+    ImVec2 lo, hi;
+    float item_w = 0.0f;
+    auto draw = [&] {
+        ImGui::SetNextWindowPos(ImVec2(10, 10));
+        ImGui::SetNextWindowSize(ImVec2(500, 300));
+        ImGui::Begin("test");
+        item_w = ImGui::CalcItemWidth();
+        edit_transform(doc, doc.scene_for_edit().objects[0].transform, ChangeKind::Transforms);
+        lo = ImGui::GetItemRectMin();  // the Scale row, the last of the three
+        hi = ImGui::GetItemRectMax();
+        ImGui::End();
+    };
+    gui.mouse(0, 0, false);
+    gui.frame(draw);
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float row = (hi.y - lo.y) + style.ItemSpacing.y;
+    const float comp_w = (item_w - 2.0f * style.ItemInnerSpacing.x) / 3.0f;
+    const float x = lo.x + comp_w * 1.5f + style.ItemInnerSpacing.x;  // the Y angle
+    const float y = 0.5f * (lo.y + hi.y) - row;                       // the Rotate row
+    gui.mouse(x, y, false);
+    gui.frame(draw);
+    gui.mouse(x, y, true);
+    gui.frame(draw);
+    for (int i = 1; i <= 8; ++i) {  // 0.5 degree per pixel: +40 degrees in all
+        gui.mouse(x + 10.0f * static_cast<float>(i), y, true);
+        gui.frame(draw);
+    }
+    gui.mouse(x + 80.0f, y, false);
+    gui.frame(draw);
+    gui.frame(draw);
+    const Mat4d want = compose_trs({1, 2, 3}, {0, 120, 0}, {1, 1, 1});
+    const Mat4d& got = doc.scene().objects[0].transform;
+    double err = 0.0;
+    for (int c = 0; c < 4; ++c) err = std::max(err, glm::length(got[c] - want[c]));
+    CHECK(err < 1e-3);
+    CHECK(doc.undo_steps() == 1);
+    REQUIRE(doc.undo());
+    CHECK(doc.scene().objects[0].transform == compose_trs({1, 2, 3}, {0, 80, 0}, {1, 1, 1}));
 }

@@ -3,6 +3,7 @@
 # them on a headless ImGui context. Included from ui/CMakeLists.txt after ptcr_ui exists.
 add_library(ptcr_panels STATIC
   edit_widgets.cpp
+  transform_widget.cpp
   outline_panel.cpp
   inspector_panel.cpp
   material_panel.cpp

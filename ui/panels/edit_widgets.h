@@ -66,6 +66,11 @@ bool edit_bool(Document& doc, const char* label, bool& field, ChangeKind kind);
 bool edit_text(Document& doc, const char* label, std::string& field, ChangeKind kind);
 /// An angle stored in radians, edited in degrees.
 bool edit_angle_rad(Document& doc, const char* label, float& radians, ChangeKind kind, float lo_deg, float hi_deg);
+/// Translate / Rotate (XYZ Euler degrees) / Scale fields decomposed from `transform` and
+/// recomposed into it (compose_trs). The angles being typed are kept while they still describe
+/// the matrix, so a rotation dragged through +-90 degrees does not jump. Shear is flagged.
+void edit_transform(Document& doc, Mat4d& transform, ChangeKind kind);
+
 /// A plain combo over `count` item names (no document involved).
 bool combo_index(const char* label, int* index, const char* const* items, int count);
 /// A combo editing an index field in [0, count).
