@@ -316,6 +316,19 @@ TEST_CASE("editor: import remaps every index", "[editor]") {
     REQUIRE(t.image >= 0);
     CHECK(s.images[static_cast<size_t>(t.image)].name == "imported checker");
 
+    // Broken indices in the imported scene become "none", never an index into the host's data.
+    SceneDesc broken = make_import_scene();
+    broken.objects[0].mesh = 99;
+    broken.objects[1].material = 42;
+    broken.materials[1].normal_texture.texture = 5;
+    broken.textures[0].image = 3;
+    Document doc2(make_cornell_box());
+    std::vector<int> ids2 = doc2.import_scene(broken);
+    CHECK(doc2.scene().objects[static_cast<size_t>(ids2[0])].mesh == -1);
+    CHECK(doc2.scene().objects[static_cast<size_t>(ids2[1])].material == -1);
+    CHECK(doc2.scene().materials.back().normal_texture.texture == -1);
+    CHECK(doc2.scene().textures.back().image == -1);
+
     // Undo detaches the appended meshes; redo gives the same buffers back (moved, not copied).
     const Vec3* quad_data = s.meshes.back().positions.data();
     REQUIRE(doc.undo());
