@@ -35,8 +35,8 @@ void background_editor(Document& doc, BackgroundDesc& b, const SceneDesc& s) {
             break;
         }
         case BackgroundDesc::Kind::Sky:
-            edit_float(doc, "Turbidity", b.turbidity, kEnv, 1.0f, 10.0f, 0.02f, "%.2f");
-            help_tooltip("1 = very clear ... 10 = hazy");
+            edit_float(doc, "Turbidity", b.turbidity, kEnv, 1.0f, 20.0f, 0.02f, "%.2f");
+            help_tooltip("1 = very clear, 3 = clear, 10 = hazy (up to 20)");
             edit_color(doc, "Ground albedo", b.ground_albedo, kEnv, false);
             edit_color(doc, "Tint", b.color, kEnv, true, 1e3f);
             edit_float(doc, "Intensity", b.intensity, kEnv, 0.0f, 1e6f, 0.01f, "%.4g");
@@ -51,7 +51,7 @@ void sun_editor(Document& doc, SunDesc& sun, const BackgroundDesc& b) {
     edit_float(doc, "Elevation", sun.elevation_deg, kEnv, -90.0f, 90.0f, 0.25f, "%.1f deg");
     edit_float(doc, "Azimuth", sun.azimuth_deg, kEnv, -360.0f, 360.0f, 0.5f, "%.1f deg");
     help_tooltip("measured from +Z towards +X");
-    edit_float(doc, "Angular diameter", sun.angular_diameter_deg, kEnv, 0.0f, 20.0f, 0.01f, "%.2f deg");
+    edit_float(doc, "Angular diameter", sun.angular_diameter_deg, kEnv, 0.0f, 180.0f, 0.01f, "%.2f deg");
     help_tooltip("0 = a hard-shadow delta light; the real sun is 0.53");
     edit_color(doc, "Colour", sun.color, kEnv, true, 1e3f);
     edit_float(doc, "Irradiance", sun.irradiance, kEnv, 0.0f, 1e6f, 0.01f, "%.4g");
