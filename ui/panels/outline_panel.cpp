@@ -24,42 +24,52 @@ void rename_field(Document& doc, std::string& name) {
     if (ImGui::IsItemDeactivatedAfterEdit()) ImGui::CloseCurrentPopup();
 }
 
-void object_rows(Document& doc, OutlineActions* actions) {
+/// One object row; returns false when the object was deleted (indices shifted).
+bool object_row(Document& doc, int id, bool selection_changed, OutlineActions* actions) {
     SceneDesc& s = doc.scene_for_edit();
+    const size_t i = static_cast<size_t>(id);
+    ImGui::PushID(id);
+    edit_bool(doc, "##Visible", s.objects[i].visible, ChangeKind::Geometry);
+    help_tooltip("visible");
+    ImGui::SameLine();
+    const char* shape = s.objects[i].shape == ShapeKind::Sphere ? " (sphere)"
+                        : s.objects[i].shape == ShapeKind::Quad ? " (quad)"
+                        : s.objects[i].shape == ShapeKind::Box  ? " (box)"
+                                                                 : "";
+    std::string label = display_name(s.objects[i].name, "object", i) + shape;
+    if (ImGui::Selectable(label.c_str(), doc.selected() == id)) doc.select(id);
+    if (selection_changed && doc.selected() == id && !ImGui::IsItemVisible()) ImGui::SetScrollHereY(0.5f);
+    bool removed = false;
+    if (ImGui::BeginPopupContextItem("object menu")) {
+        doc.select(id);
+        ImGui::TextDisabled("Rename");
+        rename_field(doc, s.objects[i].name);
+        if (ImGui::MenuItem("Frame") && actions) actions->frame_selection = true;
+        if (ImGui::MenuItem("Duplicate")) doc.duplicate_object(id);
+        if (ImGui::MenuItem("Delete")) {
+            doc.delete_object(id);
+            removed = true;
+        }
+        ImGui::EndPopup();
+    }
+    ImGui::PopID();
+    return !removed;
+}
+
+void object_rows(Document& doc, OutlineActions* actions) {
     // Scroll to the selection when it changed elsewhere (a click in the view).
     ImGuiStorage* st = ImGui::GetStateStorage();
     const ImGuiID seen_key = ImGui::GetID("seen selection");
     const bool selection_changed = st->GetInt(seen_key, -1) != doc.selected();
     st->SetInt(seen_key, doc.selected());
-    for (size_t i = 0; i < s.objects.size(); ++i) {
-        const int id = static_cast<int>(i);
-        ImGui::PushID(id);
-        edit_bool(doc, "##Visible", s.objects[i].visible, ChangeKind::Geometry);
-        help_tooltip("visible");
-        ImGui::SameLine();
-        const char* shape = s.objects[i].shape == ShapeKind::Sphere ? " (sphere)"
-                            : s.objects[i].shape == ShapeKind::Quad ? " (quad)"
-                            : s.objects[i].shape == ShapeKind::Box  ? " (box)"
-                                                                     : "";
-        std::string label = display_name(s.objects[i].name, "object", i) + shape;
-        if (ImGui::Selectable(label.c_str(), doc.selected() == id)) doc.select(id);
-        if (selection_changed && doc.selected() == id && !ImGui::IsItemVisible()) ImGui::SetScrollHereY(0.5f);
-        bool removed = false;
-        if (ImGui::BeginPopupContextItem("object menu")) {
-            doc.select(id);
-            ImGui::TextDisabled("Rename");
-            rename_field(doc, s.objects[i].name);
-            if (ImGui::MenuItem("Frame") && actions) actions->frame_selection = true;
-            if (ImGui::MenuItem("Duplicate")) doc.duplicate_object(id);
-            if (ImGui::MenuItem("Delete")) {
-                doc.delete_object(id);
-                removed = true;
-            }
-            ImGui::EndPopup();
-        }
-        ImGui::PopID();
-        if (removed) break;  // indices shifted: draw the rest next frame
-    }
+    // Only the visible rows are drawn: scenes can have many thousands of objects.
+    ImGuiListClipper clipper;
+    clipper.Begin(static_cast<int>(doc.scene().objects.size()));
+    if (selection_changed && doc.selected() >= 0) clipper.ForceDisplayRangeByIndices(doc.selected(), doc.selected() + 1);
+    bool alive = true;
+    while (clipper.Step())
+        for (int row = clipper.DisplayStart; row < clipper.DisplayEnd && alive; ++row)
+            if (row < static_cast<int>(doc.scene().objects.size())) alive = object_row(doc, row, selection_changed, actions);
 }
 
 void light_rows(Document& doc) {
