@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
@@ -16,15 +15,25 @@ namespace {
 void material_editor(Document& doc, int object) {
     SceneDesc& s = doc.scene_for_edit();
     ObjectDesc& o = s.objects[static_cast<size_t>(object)];
-    std::vector<std::string> names{"(default grey)"};
-    for (size_t i = 0; i < s.materials.size(); ++i)
-        names.push_back(s.materials[i].name.empty() ? "material " + std::to_string(i) : s.materials[i].name);
-    std::vector<const char*> items;
-    for (const std::string& n : names) items.push_back(n.c_str());
-    // Index 0 is "none" (-1).
-    int index = o.material >= 0 && o.material < static_cast<int>(s.materials.size()) ? o.material + 1 : 0;
-    if (combo_index("Material", &index, items.data(), static_cast<int>(items.size())))
-        assign_field(doc, o.material, index - 1, ChangeKind::Materials, "Assign material");
+    auto material_name = [&](int m) {
+        if (m < 0 || m >= static_cast<int>(s.materials.size())) return std::string("(default grey)");
+        const std::string& n = s.materials[static_cast<size_t>(m)].name;
+        return n.empty() ? "material " + std::to_string(m) : n;
+    };
+    // The list is built only while the combo is open, and only its visible rows.
+    int chosen = o.material;
+    if (ImGui::BeginCombo("Material", material_name(o.material).c_str())) {
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(s.materials.size()) + 1);
+        while (clipper.Step())
+            for (int row = clipper.DisplayStart; row < clipper.DisplayEnd; ++row) {
+                ImGui::PushID(row);
+                if (ImGui::Selectable(material_name(row - 1).c_str(), row - 1 == o.material)) chosen = row - 1;
+                ImGui::PopID();
+            }
+        ImGui::EndCombo();
+    }
+    if (chosen != o.material) assign_field(doc, o.material, chosen, ChangeKind::Materials, "Assign material");
     close_idle_edit(doc);
     if (o.material >= static_cast<int>(s.materials.size())) warning_text("The material index is out of range: the default grey is used.");
     if (ImGui::Button("New material")) {
