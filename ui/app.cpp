@@ -22,19 +22,34 @@ using Clock = std::chrono::steady_clock;
 
 App* app_of(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
 
+// Equal for rendering: the focus distance only matters with an open lens.
 bool same_camera(const CameraDesc& a, const CameraDesc& b) {
+    const bool lens = a.fstop > 0.0 || a.aperture_radius > 0.0;
     return a.position == b.position && a.target == b.target && a.up == b.up && a.vfov_deg == b.vfov_deg &&
-           a.fstop == b.fstop && a.focus_distance == b.focus_distance &&
-           a.aperture_radius == b.aperture_radius;
+           a.fstop == b.fstop && a.aperture_radius == b.aperture_radius &&
+           (!lens || a.focus_distance == b.focus_distance);
 }
 }  // namespace
 
 void FrameTimes::add(float work, float frame) {
+    all_work_ms.push_back(work);
     work_ms.push_back(work);
     frame_ms.push_back(frame);
     while (work_ms.size() > 240) work_ms.pop_front();
     while (frame_ms.size() > 240) frame_ms.pop_front();
 }
+std::string FrameTimes::summary() const {
+    if (all_work_ms.empty()) return "no frames";
+    std::vector<float> v = all_work_ms;
+    std::sort(v.begin(), v.end());
+    double sum = 0.0;
+    for (float x : v) sum += double(x);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%zu frames: mean %.1f ms, median %.1f ms, 95%% %.1f ms, max %.1f ms", v.size(),
+                  sum / double(v.size()), double(v[v.size() / 2]), double(v[v.size() * 95 / 100]), double(v.back()));
+    return buf;
+}
+
 float FrameTimes::mean(const std::deque<float>& v) const {
     if (v.empty()) return 0.0f;
     float s = 0.0f;
@@ -93,6 +108,11 @@ bool App::init(std::string* error) {
         ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
         if (!ImGui::GetIO().WantCaptureMouse) app_of(w)->on_scroll(dy);
     });
+    // Key presses are queued as events: a tap shorter than a frame still counts.
+    glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+        ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+        if (action == GLFW_PRESS) app_of(w)->on_key(key, mods);
+    });
     glfwSetDropCallback(window_, [](GLFWwindow* w, int n, const char** paths) { app_of(w)->on_drop(n, paths); });
 
     display_ = std::make_unique<GlDisplay>();
@@ -111,6 +131,7 @@ void App::replace_document(SceneDesc scene, const std::string& path) {
     const std::string title = "PTCR - " + (path.empty() ? scene.name : path);
     doc_ = std::make_unique<Document>(std::move(scene), path);
     ++doc_generation_;
+    scene_dirty_ = true;
     seen_version_ = ~uint64_t(0);
     // The viewer camera: the scene's first camera, or one framing the scene.
     if (!doc_->scene().cameras.empty()) {
@@ -166,10 +187,8 @@ int App::run() {
     if (exit_code_ != 0) return exit_code_;
     if (!opt_.quiet) {
         RenderStats s = ctrl_.stats();
-        std::printf("viewer: %zu frames timed (after 10 warm-up frames), UI frame work %.2f ms mean, %.2f ms max; frame interval %.2f ms mean, %.2f ms max; %llu spp, %.2f Mrays/s\n",
-                    times_.work_ms.size(), double(times_.mean(times_.work_ms)), double(times_.max(times_.work_ms)),
-                    double(times_.mean(times_.frame_ms)), double(times_.max(times_.frame_ms)),
-                    static_cast<unsigned long long>(s.spp), s.mrays_per_s);
+        std::printf("viewer: UI frame work (after 10 warm-up frames; frame-rate cap %d) %s; last bake %.2f s; %llu spp, %.2f Mrays/s\n",
+                    fps_cap_, times_.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
         if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
     }
     return 0;
@@ -235,7 +254,13 @@ void App::sync_render() {
         seen_version_ = doc_->version();
         if (first || has_any(k, ChangeKind::Materials | ChangeKind::Transforms | ChangeKind::Geometry |
                                     ChangeKind::Lighting | ChangeKind::Settings))
-            ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), (doc_generation_ << 40) | seen_version_);
+            scene_dirty_ = true;
+    }
+    // The copy handed to the bake costs time on this thread for big meshes (the dragon: tens
+    // of ms), so while a bake is still pending only the newest version is sent afterwards.
+    if (scene_dirty_ && !ctrl_.bake_pending()) {
+        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), (doc_generation_ << 40) | seen_version_);
+        scene_dirty_ = false;
     }
     if (autofocus_) autofocus();
     const CameraDesc c = cam_.camera();

@@ -27,7 +27,10 @@ namespace ptcr::ui {
 struct FrameTimes {
     std::deque<float> work_ms;   ///< CPU time of a frame before the swap, excluding the cap's sleep
     std::deque<float> frame_ms;  ///< time between frames
+    std::vector<float> all_work_ms;  ///< every frame of the run, for the exit summary
     void add(float work, float frame);
+    /// "mean M ms, median P50, 95% P95, max X" over every frame of the run.
+    std::string summary() const;
     float mean(const std::deque<float>& v) const;
     float max(const std::deque<float>& v) const;
 };
@@ -57,6 +60,7 @@ public:
     // Input callbacks (app_input.cpp).
     void on_scroll(double dy);
     void on_drop(int count, const char** paths);
+    void on_key(int key, int mods) { key_presses_.push_back({key, mods}); }
 
 private:
     bool init(std::string* error);
@@ -111,7 +115,8 @@ private:
     Panels panels_;
 
     uint64_t seen_version_ = ~uint64_t(0);
-    uint64_t doc_generation_ = 0;  ///< documents opened so far: keeps scene versions unique
+    uint64_t doc_generation_ = 0;
+    bool scene_dirty_ = false;  ///< the document changed since the scene was last sent  ///< documents opened so far: keeps scene versions unique
     uint64_t shown_serial_ = 0;
     bool shown_preview_ = false;
     CameraDesc sent_camera_;
@@ -130,6 +135,10 @@ private:
     Vec3d drag_pivot_{0.0};
     bool drag_moved_object_ = false;
     double scroll_ = 0.0;
+    struct KeyPress {
+        int key, mods;
+    };
+    std::vector<KeyPress> key_presses_;  ///< since the last frame
 
     // Files and dialogs.
     std::optional<LoadJob> load_;

@@ -166,39 +166,43 @@ void App::handle_mouse() {
 
 void App::handle_keys() {
     ImGuiIO& io = ImGui::GetIO();
+    std::vector<KeyPress> presses;
+    presses.swap(key_presses_);
     if (io.WantCaptureKeyboard) return;
-    auto pressed = [](int k) { return ImGui::IsKeyPressed(k, false); };
-    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-    if (pressed(GLFW_KEY_ESCAPE)) {
-        if (fly_mode_) fly_mode_ = false;
-        else request_quit();
-    }
-    if (pressed(GLFW_KEY_F1)) panels_.all_hidden = !panels_.all_hidden;
-    if (pressed(GLFW_KEY_TAB)) fly_mode_ = !fly_mode_;
-    if (fly_mode_) return;  // WASD, Space and Ctrl drive the camera
-    if (ctrl && pressed(GLFW_KEY_Z)) {
-        if (shift) doc_->redo();
-        else doc_->undo();
-    }
-    if (ctrl && pressed(GLFW_KEY_Y)) doc_->redo();
-    if (ctrl && pressed(GLFW_KEY_D) && doc_->selected() >= 0) doc_->duplicate_object(doc_->selected());
-    if (ctrl && pressed(GLFW_KEY_S)) {
-        if (doc_->path().empty() || shift) {
-            dialog_purpose_ = DialogPurpose::SaveAs;
-            file_dialog_.open("Save scene as", {".json"}, true, doc_->path().empty() ? "scene.json" : doc_->path());
-        } else {
-            save_as(doc_->path());
+    for (const KeyPress& kp : presses) {
+        const bool ctrl = (kp.mods & GLFW_MOD_CONTROL) != 0, shift = (kp.mods & GLFW_MOD_SHIFT) != 0;
+        const int k = kp.key;
+        if (k == GLFW_KEY_ESCAPE) {
+            if (fly_mode_) fly_mode_ = false;
+            else request_quit();
         }
+        if (k == GLFW_KEY_F1) panels_.all_hidden = !panels_.all_hidden;
+        if (k == GLFW_KEY_TAB) fly_mode_ = !fly_mode_;
+        if (fly_mode_) continue;  // WASD, Space and Ctrl drive the camera
+        if (ctrl && k == GLFW_KEY_Z) {
+            if (shift) doc_->redo();
+            else doc_->undo();
+        }
+        if (ctrl && k == GLFW_KEY_Y) doc_->redo();
+        if (ctrl && k == GLFW_KEY_D && doc_->selected() >= 0) doc_->duplicate_object(doc_->selected());
+        if (ctrl && k == GLFW_KEY_S) {
+            if (doc_->path().empty() || shift) {
+                dialog_purpose_ = DialogPurpose::SaveAs;
+                file_dialog_.open("Save scene as", {".json"}, true, doc_->path().empty() ? "scene.json" : doc_->path());
+            } else {
+                save_as(doc_->path());
+            }
+        }
+        if (ctrl && k == GLFW_KEY_O) {
+            dialog_purpose_ = DialogPurpose::Open;
+            file_dialog_.open("Open scene", {".gltf", ".glb", ".obj", ".json", ".scn"}, false, doc_->path());
+        }
+        if (!ctrl && k == GLFW_KEY_F) frame_selection();
+        if (!ctrl && k == GLFW_KEY_P) paused_ = !paused_;
+        if ((k == GLFW_KEY_DELETE || k == GLFW_KEY_X) && !ctrl && doc_->selected() >= 0)
+            doc_->delete_object(doc_->selected());
+        if (!ctrl && k == GLFW_KEY_F12) screenshot_render();
     }
-    if (ctrl && pressed(GLFW_KEY_O)) {
-        dialog_purpose_ = DialogPurpose::Open;
-        file_dialog_.open("Open scene", {".gltf", ".glb", ".obj", ".json", ".scn"}, false, doc_->path());
-    }
-    if (!ctrl && pressed(GLFW_KEY_F)) frame_selection();
-    if (!ctrl && pressed(GLFW_KEY_P)) paused_ = !paused_;
-    if ((pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_X)) && !ctrl && doc_->selected() >= 0)
-        doc_->delete_object(doc_->selected());
-    if (!ctrl && pressed(GLFW_KEY_F12)) screenshot_render();
 }
 
 }  // namespace ptcr::ui

@@ -130,6 +130,11 @@ std::shared_ptr<const RenderScene> RenderController::baked_scene(uint64_t* versi
     return baked_;
 }
 
+bool RenderController::bake_pending() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return request_.scene && (!baked_ || request_.scene_version != baked_version_);
+}
+
 Diagnostics RenderController::bake_diagnostics() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return bake_diag_;

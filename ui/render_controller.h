@@ -86,6 +86,8 @@ public:
     RenderStats stats() const;
     /// The most recently baked scene (for picking), and the version it was baked from.
     std::shared_ptr<const RenderScene> baked_scene(uint64_t* version = nullptr) const;
+    /// True while a posted scene version has not been baked yet.
+    bool bake_pending() const;
     /// Diagnostics of the last bake (warnings, or the errors that kept the old scene).
     Diagnostics bake_diagnostics() const;
     /// True when the controller has nothing left to do for the current request (bake done,
