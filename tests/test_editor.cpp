@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -544,4 +545,86 @@ TEST_CASE("editor: save then load round-trips sky, sun, fog, interior media and 
     REQUIRE(back.scene);
     CHECK(test::fingerprint(*back.scene) == test::fingerprint(doc.scene()));
     fs::remove(p);
+}
+
+TEST_CASE("editor: random edit, undo and redo sequences stay consistent", "[editor]") {
+    // A model of the history: the fingerprints of the states behind and ahead of the current
+    // one. Every operation that adds an undo step pushes the previous state; undo and redo must
+    // reproduce the recorded states exactly, and every index must stay valid throughout.
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        INFO("seed " << seed);
+        std::mt19937 rng(seed);
+        auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<uint32_t>(n)); };
+        Document doc(make_cornell_box());
+        std::vector<std::string> past, future;
+        std::string now = test::fingerprint(doc.scene());
+        for (int step = 0; step < 150; ++step) {
+            const int n_obj = static_cast<int>(doc.scene().objects.size());
+            const size_t steps_before = doc.undo_steps();
+            const int op = pick(9);
+            if (op == 0 && doc.can_undo()) {
+                REQUIRE(doc.undo());
+                future.push_back(now);
+                now = past.back();
+                past.pop_back();
+                REQUIRE(test::fingerprint(doc.scene()) == now);
+                continue;
+            }
+            if (op == 1 && doc.can_redo()) {
+                REQUIRE(doc.redo());
+                past.push_back(now);
+                now = future.back();
+                future.pop_back();
+                REQUIRE(test::fingerprint(doc.scene()) == now);
+                continue;
+            }
+            if (op == 2 && n_obj > 0) doc.delete_object(pick(n_obj));
+            else if (op == 3 && n_obj > 0) doc.duplicate_object(pick(n_obj));
+            else if (op == 4 && n_obj > 0)
+                doc.set_object_transform(pick(2), translation_matrix({0.1 * pick(10), 0.0, 0.0}), pick(2) == 1);
+            else if (op == 5) doc.import_scene(make_import_scene());
+            else if (op == 6) {
+                doc.begin_edit("paint");
+                if (!doc.scene().materials.empty())
+                    doc.scene_for_edit().materials[static_cast<size_t>(pick(static_cast<int>(doc.scene().materials.size())))]
+                        .roughness = 0.1f * static_cast<float>(pick(10));
+                doc.update_edit(ChangeKind::Materials);
+                if (pick(4) == 0) doc.cancel_edit();
+                else doc.end_edit(ChangeKind::Materials);
+            } else if (op == 7) {
+                doc.add_object(ObjectDesc{"ball", ShapeKind::Sphere, -1, -1, Mat4d(1.0), true},
+                               diffuse_material("ball paint", Vec3(0.5f)));
+            } else if (op == 8) {
+                doc.select(pick(n_obj + 1) - 1);
+            }
+            const std::string after = test::fingerprint(doc.scene());
+            if (doc.undo_steps() > steps_before) {
+                past.push_back(now);
+                future.clear();
+            } else if (after != now) {
+                // Merged into the newest step (a transform drag): the state behind is the same.
+                REQUIRE(op == 4);
+                future.clear();
+            }
+            now = after;
+            // Invariants: every index refers to existing data; meshes are append-only.
+            const SceneDesc& s = doc.scene();
+            for (const ObjectDesc& o : s.objects) {
+                CHECK(o.mesh < static_cast<int>(s.meshes.size()));
+                CHECK(o.material < static_cast<int>(s.materials.size()));
+            }
+            for (const TextureDesc& t : s.textures) CHECK(t.image < static_cast<int>(s.images.size()));
+            CHECK(doc.selected() < static_cast<int>(s.objects.size()));
+            CHECK_FALSE(doc.edit_open());
+        }
+        // Everything can be undone back to the start.
+        while (doc.undo()) {
+            REQUIRE_FALSE(past.empty());
+            now = past.back();
+            past.pop_back();
+            REQUIRE(test::fingerprint(doc.scene()) == now);
+        }
+        CHECK(past.empty());
+        CHECK_FALSE(doc.dirty());
+    }
 }
