@@ -108,6 +108,11 @@ bool App::init(std::string* error) {
         ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
         if (!ImGui::GetIO().WantCaptureMouse) app_of(w)->on_scroll(dy);
     });
+    // Sizes come from callbacks: querying them every frame is an X server round trip each.
+    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+    glfwGetWindowSize(window_, &win_w_, &win_h_);
+    glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_framebuffer_size(width, height); });
+    glfwSetWindowSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_window_size(width, height); });
     // Key presses are queued as events: a tap shorter than a frame still counts.
     glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
         ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
@@ -127,12 +132,19 @@ bool App::init(std::string* error) {
     return true;
 }
 
-void App::replace_document(SceneDesc scene, const std::string& path) {
+void App::replace_document(SceneDesc scene, const std::string& path, std::shared_ptr<const SceneDesc> render_copy) {
     const std::string title = "PTCR - " + (path.empty() ? scene.name : path);
     doc_ = std::make_unique<Document>(std::move(scene), path);
     ++doc_generation_;
     scene_dirty_ = true;
     seen_version_ = ~uint64_t(0);
+    if (render_copy) {
+        // The renderer gets the loader's copy now; the document's version 0 is what it shows.
+        seen_version_ = doc_->version();
+        static_cast<void>(doc_->take_changes());
+        ctrl_.set_scene(std::move(render_copy), (doc_generation_ << 40) | seen_version_);
+        scene_dirty_ = false;
+    }
     // The viewer camera: the scene's first camera, or one framing the scene.
     if (!doc_->scene().cameras.empty()) {
         cam_.reset(doc_->scene().cameras.front());
@@ -196,9 +208,8 @@ int App::run() {
 
 void App::frame() {
     t_frame_begin_ = Clock::now();
-    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
-    glfwGetWindowSize(window_, &win_w_, &win_h_);
     poll_load();
+    const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin_).count();
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -221,7 +232,9 @@ void App::frame() {
     handle_mouse();
     const double dt = std::chrono::duration<double>(Clock::now() - t_last_frame_).count();
     if (fly_mode_) fly_step(dt);
+    const auto t_sync = Clock::now();
     sync_render();
+    const double sync_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_sync).count();
     draw_overlay();
 
     static const bool profile = std::getenv("PTCR_VIEW_PROFILE") != nullptr;
@@ -241,7 +254,8 @@ void App::frame() {
         glFinish();
         auto tp3 = Clock::now();
         auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-        std::fprintf(stderr, "profile: ui+upload %.1f ms, image draw %.1f ms, imgui draw %.1f ms\n", ms(t_frame_begin_, tp1), ms(tp1, tp2), ms(tp2, tp3));
+        std::fprintf(stderr, "profile: ui %.1f ms (load pickup %.1f, scene sync and upload %.1f), image draw %.1f ms, imgui draw %.1f ms\n",
+                     ms(t_frame_begin_, tp1), load_ms, sync_ms, ms(tp1, tp2), ms(tp2, tp3));
     }
     static_cast<void>(tp0);
 }

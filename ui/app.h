@@ -42,12 +42,19 @@ struct Panels {
     bool all_hidden = false;  ///< F1
 };
 
+/// A loaded scene plus, for Replace, the copy the renderer bakes (made on the loading thread:
+/// copying an 871k-triangle mesh takes a noticeable time).
+struct LoadedScene {
+    LoadResult result;
+    std::shared_ptr<const SceneDesc> render_copy;
+};
+
 /// A background load (scene or environment map).
 struct LoadJob {
     enum class Mode { Replace, Import, Environment };
     Mode mode = Mode::Replace;
     std::string path;
-    std::future<LoadResult> scene;
+    std::future<LoadedScene> scene;
     std::future<ImageLoadResult> image;
 };
 
@@ -60,6 +67,14 @@ public:
     // Input callbacks (app_input.cpp).
     void on_scroll(double dy);
     void on_drop(int count, const char** paths);
+    void on_framebuffer_size(int w, int h) {
+        fb_w_ = w;
+        fb_h_ = h;
+    }
+    void on_window_size(int w, int h) {
+        win_w_ = w;
+        win_h_ = h;
+    }
     void on_key(int key, int mods) { key_presses_.push_back({key, mods}); }
 
 private:
@@ -81,7 +96,9 @@ private:
     void draw_modals();
     void start_load(const std::string& path, LoadJob::Mode mode);
     void poll_load();
-    void replace_document(SceneDesc scene, const std::string& path);
+    /// `render_copy`, when given, is an identical copy of `scene` to bake (saves a copy here).
+    void replace_document(SceneDesc scene, const std::string& path,
+                          std::shared_ptr<const SceneDesc> render_copy = nullptr);
     void save_as(const std::string& path);
     void screenshot_render();
     void request_quit();

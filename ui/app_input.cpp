@@ -73,8 +73,8 @@ void App::fly_step(double dt) {
 
 void App::handle_mouse() {
     ImGuiIO& io = ImGui::GetIO();
-    double mx = 0, my = 0;
-    glfwGetCursorPos(window_, &mx, &my);
+    // The cursor as ImGui read it this frame (in window coordinates).
+    const double mx = static_cast<double>(io.MousePos.x), my = static_cast<double>(io.MousePos.y);
     const bool ctrl = io.KeyCtrl, shift = io.KeyShift, alt = io.KeyAlt;
 
     if (scroll_ != 0.0) {

@@ -175,7 +175,12 @@ void App::start_load(const std::string& path, LoadJob::Mode mode) {
     if (mode == LoadJob::Mode::Environment)
         job.image = std::async(std::launch::async, [path] { return load_image_file(path); });
     else
-        job.scene = std::async(std::launch::async, [path] { return load_scene(path); });
+        job.scene = std::async(std::launch::async, [path, mode] {
+            LoadedScene out{load_scene(path), nullptr};
+            if (mode == LoadJob::Mode::Replace && out.result.scene)
+                out.render_copy = std::make_shared<const SceneDesc>(*out.result.scene);
+            return out;
+        });
     load_ = std::move(job);
     message("loading " + path + " ...");
 }
@@ -204,7 +209,8 @@ void App::poll_load() {
         return;
     }
     if (!ready(load_->scene)) return;
-    LoadResult r = load_->scene.get();
+    LoadedScene loaded = load_->scene.get();
+    LoadResult& r = loaded.result;
     for (const Diagnostic& d : r.diagnostics.all())
         if (d.severity != Severity::Info) message(format_diagnostic(d), d.severity == Severity::Error);
     if (!r.scene) {
@@ -215,7 +221,7 @@ void App::poll_load() {
         message("imported " + std::to_string(added.size()) + " objects from " + load_->path);
     } else {
         const bool builtin = load_->path.rfind("builtin:", 0) == 0;
-        replace_document(std::move(*r.scene), builtin ? std::string() : load_->path);
+        replace_document(std::move(*r.scene), builtin ? std::string() : load_->path, std::move(loaded.render_copy));
         message("opened " + load_->path);
     }
     initial_load_ = false;

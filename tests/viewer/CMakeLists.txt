@@ -21,3 +21,23 @@ if(PTCR_HAVE_VIEWER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/screenshot.sh $<TARGET_FILE:ptcr> $<TARGET_FILE:ptcr_png_check> builtin:cornell)
   set_tests_properties(viewer.screenshot PROPERTIES LABELS "viewer" SKIP_RETURN_CODE 77 TIMEOUT 90)
 endif()
+
+# `ptcr view` command-line checks (no display needed: they fail before a window opens).
+set(expect ${PROJECT_SOURCE_DIR}/tests/cli/expect.sh)
+function(ptcr_view_cli_test name code pattern)
+  add_test(NAME viewer.cli_${name} COMMAND bash ${expect} ${code} "${pattern}" $<TARGET_FILE:ptcr> ${ARGN})
+  set_tests_properties(viewer.cli_${name} PROPERTIES LABELS "viewer;cli")
+endfunction()
+ptcr_view_cli_test(help 0 "--exit-after" view --help)
+ptcr_view_cli_test(bad_exit_after 2 "--exit-after must be" view --exit-after -3)
+ptcr_view_cli_test(screenshot_needs_exit 2 "--screenshot needs --exit-after" view --screenshot x.png)
+ptcr_view_cli_test(bad_size 2 "--width and --height" view --width 10)
+if(PTCR_HAVE_VIEWER)
+  # A scene that cannot be loaded fails like `ptcr render` (exit 1, the loader's message).
+  add_test(NAME viewer.missing_scene
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gl_test.sh bash ${expect} 1 "no-such-scene.json: no such file"
+                   $<TARGET_FILE:ptcr> view no-such-scene.json --exit-after 20)
+  set_tests_properties(viewer.missing_scene PROPERTIES LABELS "viewer" SKIP_RETURN_CODE 77)
+else()
+  ptcr_view_cli_test(not_built 1 "built without the viewer" view)
+endif()
