@@ -62,7 +62,7 @@ target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_
 catch_discover_tests(ptcr_slow_tests PROPERTIES LABELS "slow")
 
 # The viewer's editing model (engine/editor): GL-free, runs in the default suite.
-add_executable(ptcr_editor_tests main.cpp test_editor.cpp test_editor_manipulate.cpp)
+add_executable(ptcr_editor_tests main.cpp test_editor.cpp test_editor_io.cpp test_editor_manipulate.cpp)
 target_link_libraries(ptcr_editor_tests PRIVATE ptcr_editor ptcr_renderer Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_editor_tests PROPERTIES LABELS "unit")
 if(TARGET ptcr_panels)  # the scene panels on a headless ImGui context (no display needed)
