@@ -163,10 +163,12 @@ int App::run() {
         std::fprintf(stderr, "error: %s\n", error.c_str());
         return 1;
     }
-    t_start_ = t_last_frame_ = Clock::now();
+    t_start_ = t_last_frame_ = t_prev_frame_start_ = Clock::now();
     bool screenshot_taken = false;
     while (!quit_) {
         const auto t0 = Clock::now();
+        frame_dt_ = std::chrono::duration<double>(t0 - t_prev_frame_start_).count();
+        t_prev_frame_start_ = t0;
         glfwPollEvents();
         if (glfwWindowShouldClose(window_)) {
             glfwSetWindowShouldClose(window_, GLFW_FALSE);
@@ -230,8 +232,7 @@ void App::frame() {
     draw_modals();
     handle_keys();
     handle_mouse();
-    const double dt = std::chrono::duration<double>(Clock::now() - t_last_frame_).count();
-    if (fly_mode_) fly_step(dt);
+    if (fly_mode_) fly_step(frame_dt_);
     const auto t_sync = Clock::now();
     sync_render();
     const double sync_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_sync).count();
@@ -279,6 +280,10 @@ void App::sync_render() {
     if (autofocus_) autofocus();
     const CameraDesc c = cam_.camera();
     if (!camera_sent_ || !same_camera(c, sent_camera_)) {
+        static const bool trace = std::getenv("PTCR_VIEW_TRACE_CAMERA") != nullptr;
+        if (trace)
+            std::fprintf(stderr, "camera: eye %.6f %.6f %.6f target %.6f %.6f %.6f\n", c.position.x, c.position.y,
+                         c.position.z, c.target.x, c.target.y, c.target.z);
         ctrl_.set_camera(c);
         sent_camera_ = c;
         camera_sent_ = true;

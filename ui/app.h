@@ -141,7 +141,8 @@ private:
     int fb_w_ = 0, fb_h_ = 0, win_w_ = 0, win_h_ = 0;
     FrameTimes times_;
     uint64_t frames_ = 0;
-    std::chrono::steady_clock::time_point t_start_, t_last_frame_, t_frame_begin_;
+    std::chrono::steady_clock::time_point t_start_, t_last_frame_, t_frame_begin_, t_prev_frame_start_;
+    double frame_dt_ = 0.0;  ///< seconds between the starts of the last two frames
 
     // Mouse state.
     enum class Drag { None, Pending, Orbit, Pan, Move, Look };

@@ -178,7 +178,9 @@ void App::handle_keys() {
         }
         if (k == GLFW_KEY_F1) panels_.all_hidden = !panels_.all_hidden;
         if (k == GLFW_KEY_TAB) fly_mode_ = !fly_mode_;
-        if (fly_mode_) continue;  // WASD, Space and Ctrl drive the camera
+        if (k == GLFW_KEY_F12) screenshot_render();
+        if (k == GLFW_KEY_P && !ctrl) paused_ = !paused_;
+        if (fly_mode_) continue;  // letters, Space and Ctrl drive the camera
         if (ctrl && k == GLFW_KEY_Z) {
             if (shift) doc_->redo();
             else doc_->undo();
@@ -198,10 +200,8 @@ void App::handle_keys() {
             file_dialog_.open("Open scene", {".gltf", ".glb", ".obj", ".json", ".scn"}, false, doc_->path());
         }
         if (!ctrl && k == GLFW_KEY_F) frame_selection();
-        if (!ctrl && k == GLFW_KEY_P) paused_ = !paused_;
         if ((k == GLFW_KEY_DELETE || k == GLFW_KEY_X) && !ctrl && doc_->selected() >= 0)
             doc_->delete_object(doc_->selected());
-        if (!ctrl && k == GLFW_KEY_F12) screenshot_render();
     }
 }
 
