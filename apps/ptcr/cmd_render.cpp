@@ -72,7 +72,7 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--stats", o.stats, "Write render statistics as JSON to this file");
     cmd->add_flag("-q,--quiet", o.quiet, "No progress bar or summary");
     cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
-    cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default)");
+    cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default), agx");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
     add_light_options(cmd, o);
 }
@@ -92,7 +92,7 @@ int run_render(const RenderOptions& o) {
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return usage("--exposure must be between -100 and 100 EV");
     // Debug views show their values as they are; images are tone mapped.
     auto tonemap = parse_tonemap(!o.tonemap.empty() ? o.tonemap : o.debug_view.empty() ? "neutral" : "none");
-    if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral");
+    if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral, agx");
     std::optional<Vec3> background;
     if (!o.background.empty()) {
         background = parse_rgb(o.background);

@@ -1,0 +1,355 @@
+#include "ui/app.h"
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "engine/editor/manipulate.h"
+#include "ui/screenshot.h"
+
+namespace ptcr::ui {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+App* app_of(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
+
+// Equal for rendering: the focus distance only matters with an open lens.
+bool same_camera(const CameraDesc& a, const CameraDesc& b) {
+    const bool lens = a.fstop > 0.0 || a.aperture_radius > 0.0;
+    return a.position == b.position && a.target == b.target && a.up == b.up && a.vfov_deg == b.vfov_deg &&
+           a.fstop == b.fstop && a.aperture_radius == b.aperture_radius &&
+           (!lens || a.focus_distance == b.focus_distance);
+}
+}  // namespace
+
+void FrameTimes::add(float work, float frame) {
+    all_work_ms.push_back(work);
+    work_ms.push_back(work);
+    frame_ms.push_back(frame);
+    while (work_ms.size() > 240) work_ms.pop_front();
+    while (frame_ms.size() > 240) frame_ms.pop_front();
+}
+std::string FrameTimes::summary() const {
+    if (all_work_ms.empty()) return "no frames";
+    std::vector<float> v = all_work_ms;
+    std::sort(v.begin(), v.end());
+    double sum = 0.0;
+    for (float x : v) sum += double(x);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%zu frames: mean %.1f ms, median %.1f ms, 95%% %.1f ms, max %.1f ms", v.size(),
+                  sum / double(v.size()), double(v[v.size() / 2]), double(v[v.size() * 95 / 100]), double(v.back()));
+    return buf;
+}
+
+float FrameTimes::mean(const std::deque<float>& v) const {
+    if (v.empty()) return 0.0f;
+    float s = 0.0f;
+    for (float x : v) s += x;
+    return s / static_cast<float>(v.size());
+}
+float FrameTimes::max(const std::deque<float>& v) const {
+    float m = 0.0f;
+    for (float x : v) m = std::max(m, x);
+    return m;
+}
+
+App::App(const ViewerOptions& opt) : opt_(opt), ctrl_(5) { rs_.threads = opt.threads; }
+
+App::~App() {
+    if (window_) {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+        display_.reset();  // GL objects go while the context exists
+        glfwDestroyWindow(window_);
+    }
+    glfwTerminate();
+}
+
+bool App::init(std::string* error) {
+    glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
+    if (!glfwInit()) {
+        *error = "cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run)";
+        return false;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    window_ = glfwCreateWindow(opt_.width, opt_.height, "PTCR", nullptr, nullptr);
+    if (!window_) {
+        *error = "cannot create an OpenGL 3.3 core window";
+        return false;
+    }
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(0);  // the frame-rate cap paces the loop
+    glfwSetWindowUserPointer(window_, this);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini left in the working directory
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 4.0f;
+    ImGui::GetStyle().Colors[ImGuiCol_WindowBg].w = 0.88f;
+    ImGui_ImplGlfw_InitForOpenGL(window_, true);  // installs its callbacks, chaining ours
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    glfwSetScrollCallback(window_, [](GLFWwindow* w, double dx, double dy) {
+        ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+        if (!ImGui::GetIO().WantCaptureMouse) app_of(w)->on_scroll(dy);
+    });
+    // Sizes come from callbacks: querying them every frame is an X server round trip each.
+    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+    glfwGetWindowSize(window_, &win_w_, &win_h_);
+    glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_framebuffer_size(width, height); });
+    glfwSetWindowSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_window_size(width, height); });
+    // Key presses are queued as events: a tap shorter than a frame still counts.
+    glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+        ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+        if (action == GLFW_PRESS) app_of(w)->on_key(key, mods);
+    });
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int n, const char** paths) { app_of(w)->on_drop(n, paths); });
+
+    display_ = std::make_unique<GlDisplay>();
+    if (!display_->init(error)) return false;
+
+    // The first scene loads in the background like any other: the window answers at once.
+    SceneDesc empty;
+    empty.name = "empty";
+    replace_document(std::move(empty), std::string());
+    initial_load_ = true;
+    start_load(opt_.scene, LoadJob::Mode::Replace);
+    return true;
+}
+
+void App::replace_document(SceneDesc scene, const std::string& path, std::shared_ptr<const SceneDesc> render_copy) {
+    const std::string title = "PTCR - " + (path.empty() ? scene.name : path);
+    doc_ = std::make_unique<Document>(std::move(scene), path);
+    ++doc_generation_;
+    scene_dirty_ = true;
+    seen_version_ = ~uint64_t(0);
+    if (render_copy) {
+        // The renderer gets the loader's copy now; the document's version 0 is what it shows.
+        seen_version_ = doc_->version();
+        static_cast<void>(doc_->take_changes());
+        ctrl_.set_scene(std::move(render_copy), (doc_generation_ << 40) | seen_version_);
+        scene_dirty_ = false;
+    }
+    // The viewer camera: the scene's first camera, or one framing the scene.
+    if (!doc_->scene().cameras.empty()) {
+        cam_.reset(doc_->scene().cameras.front());
+    } else {
+        Aabb3d b = scene_world_bounds(doc_->scene());
+        cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0));
+    }
+    if (doc_->scene().settings.max_bounces > 0) rs_.integrator.max_bounces = doc_->scene().settings.max_bounces;
+    rs_.integrator.sampler = doc_->scene().settings.sampler;
+    if (window_) glfwSetWindowTitle(window_, title.c_str());
+}
+
+int App::run() {
+    std::string error;
+    if (!init(&error)) {
+        std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 1;
+    }
+    t_start_ = t_last_frame_ = t_prev_frame_start_ = Clock::now();
+    bool screenshot_taken = false;
+    while (!quit_) {
+        const auto t0 = Clock::now();
+        frame_dt_ = std::chrono::duration<double>(t0 - t_prev_frame_start_).count();
+        t_prev_frame_start_ = t0;
+        glfwPollEvents();
+        if (glfwWindowShouldClose(window_)) {
+            glfwSetWindowShouldClose(window_, GLFW_FALSE);
+            request_quit();
+        }
+        frame();
+        if (exit_code_ != 0) break;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - t_start_).count();
+        const bool exiting = opt_.exit_after > 0.0 && elapsed >= opt_.exit_after;
+        if (exiting && !opt_.screenshot.empty()) {
+            if (auto e = save_framebuffer_png(opt_.screenshot, fb_w_, fb_h_)) {
+                std::fprintf(stderr, "error: %s\n", e->c_str());
+                return 1;
+            }
+            screenshot_taken = true;
+        }
+        glfwSwapBuffers(window_);
+        const auto t1 = Clock::now();
+        if (exiting) break;
+        // Frame-rate cap: sleep away the rest of the frame.
+        if (fps_cap_ > 0) {
+            auto next = t0 + std::chrono::microseconds(1000000 / fps_cap_);
+            if (next > Clock::now()) std::this_thread::sleep_until(next);
+        }
+        const float work = std::chrono::duration<float, std::milli>(t1 - t0).count();
+        const float total = std::chrono::duration<float, std::milli>(Clock::now() - t_last_frame_).count();
+        t_last_frame_ = Clock::now();
+        if (++frames_ > 10) times_.add(work, total);  // the first frames compile shaders, build fonts
+    }
+    if (exit_code_ != 0) return exit_code_;
+    if (!opt_.quiet) {
+        RenderStats s = ctrl_.stats();
+        std::printf("viewer: UI frame work (after 10 warm-up frames; frame-rate cap %d) %s; last bake %.2f s; %llu spp, %.2f Mrays/s\n",
+                    fps_cap_, times_.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
+        if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
+    }
+    return 0;
+}
+
+void App::frame() {
+    t_frame_begin_ = Clock::now();
+    poll_load();
+    const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin_).count();
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+
+    const double now = std::chrono::duration<double>(Clock::now() - t_start_).count();
+    static_cast<void>(now);
+    if (!panels_.all_hidden) {
+        draw_menu();
+        if (panels_.render) panel_render();
+        if (panels_.stats) panel_stats();
+        if (panels_.camera) panel_camera();
+        if (panels_.display) panel_display();
+        panel_scene();
+        if (panels_.help) panel_help();
+        panel_messages();
+    }
+    draw_modals();
+    handle_keys();
+    handle_mouse();
+    if (fly_mode_) fly_step(frame_dt_);
+    const auto t_sync = Clock::now();
+    sync_render();
+    const double sync_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_sync).count();
+    draw_overlay();
+
+    static const bool profile = std::getenv("PTCR_VIEW_PROFILE") != nullptr;
+    auto tp0 = Clock::now();
+    if (profile) glFinish();
+    auto tp1 = Clock::now();
+    glViewport(0, 0, fb_w_, fb_h_);
+    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    display_->draw(0, 0, fb_w_, fb_h_, disp_);
+    if (profile) glFinish();
+    auto tp2 = Clock::now();
+    ImGui::Render();
+    glViewport(0, 0, fb_w_, fb_h_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (profile) {
+        glFinish();
+        auto tp3 = Clock::now();
+        auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+        std::fprintf(stderr, "profile: ui %.1f ms (load pickup %.1f, scene sync and upload %.1f), image draw %.1f ms, imgui draw %.1f ms\n",
+                     ms(t_frame_begin_, tp1), load_ms, sync_ms, ms(tp1, tp2), ms(tp2, tp3));
+    }
+    static_cast<void>(tp0);
+}
+
+// Sends the current state to the render controller and picks up new images.
+void App::sync_render() {
+    if (doc_->version() != seen_version_) {
+        ChangeKind k = doc_->take_changes();
+        const bool first = seen_version_ == ~uint64_t(0);
+        seen_version_ = doc_->version();
+        if (first || has_any(k, ChangeKind::Materials | ChangeKind::Transforms | ChangeKind::Geometry |
+                                    ChangeKind::Lighting | ChangeKind::Settings))
+            scene_dirty_ = true;
+    }
+    // The copy handed to the bake costs time on this thread for big meshes (the dragon: tens
+    // of ms), so while a bake is still pending only the newest version is sent afterwards.
+    if (scene_dirty_ && !ctrl_.bake_pending()) {
+        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), (doc_generation_ << 40) | seen_version_);
+        scene_dirty_ = false;
+    }
+    if (autofocus_) autofocus();
+    const CameraDesc c = cam_.camera();
+    if (!camera_sent_ || !same_camera(c, sent_camera_)) {
+        static const bool trace = std::getenv("PTCR_VIEW_TRACE_CAMERA") != nullptr;
+        if (trace)
+            std::fprintf(stderr, "camera: eye %.6f %.6f %.6f target %.6f %.6f %.6f\n", c.position.x, c.position.y,
+                         c.position.z, c.target.x, c.target.y, c.target.z);
+        ctrl_.set_camera(c);
+        sent_camera_ = c;
+        camera_sent_ = true;
+    }
+    const float s = std::clamp(resolution_scale_, 0.05f, 2.0f);
+    ctrl_.set_resolution(std::max(1, static_cast<int>(std::lround(fb_w_ * s))),
+                         std::max(1, static_cast<int>(std::lround(fb_h_ * s))));
+    ctrl_.set_settings(rs_);
+    ctrl_.set_paused(paused_);
+
+    DisplayImage img = ctrl_.image();
+    if (img.film && img.serial != shown_serial_) {
+        display_->upload(*img.film);
+        shown_serial_ = img.serial;
+        shown_preview_ = img.preview;
+    }
+}
+
+// The selection outline: the selected object's world bounds projected to the screen.
+void App::draw_overlay() {
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    const int sel = doc_->selected();
+    if (show_outline_ && sel >= 0) {
+        Aabb3d b = object_world_bounds(doc_->scene(), sel);
+        if (!b.empty() && win_w_ > 0 && win_h_ > 0) {
+            ViewBasis v = view_basis(cam_.camera(), double(win_w_) / double(win_h_));
+            ImVec2 lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+            bool behind = false;
+            ImVec2 pts[8];
+            for (int i = 0; i < 8; ++i) {
+                Vec3d p = project(v, b.corner(i));
+                if (p.z <= 0.0) behind = true;
+                pts[i] = ImVec2(static_cast<float>((p.x + 1.0) * 0.5 * win_w_), static_cast<float>((1.0 - p.y) * 0.5 * win_h_));
+                lo = ImVec2(std::min(lo.x, pts[i].x), std::min(lo.y, pts[i].y));
+                hi = ImVec2(std::max(hi.x, pts[i].x), std::max(hi.y, pts[i].y));
+            }
+            if (!behind) {
+                const ImU32 col = IM_COL32(255, 170, 40, 230);
+                // The box's 12 edges, then its screen rectangle, lightly.
+                static const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                                 {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+                for (const auto& e : edges) dl->AddLine(pts[e[0]], pts[e[1]], col, 1.5f);
+                dl->AddRect(lo, hi, IM_COL32(255, 170, 40, 90), 0.0f, 0, 1.0f);
+                const std::string& name = doc_->scene().objects[static_cast<size_t>(sel)].name;
+                dl->AddText(ImVec2(lo.x, lo.y - 16.0f), col, name.c_str());
+            }
+        }
+    }
+    if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
+    if (fly_mode_)
+        dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 40.0f), IM_COL32(120, 220, 255, 230),
+                    "FLY: WASD move, Space/Ctrl up/down, Shift fast, arrows or RMB drag look, Tab exits");
+}
+
+void App::message(const std::string& text, bool error) {
+    messages_.emplace_back(text, error);
+    last_message_time_ = Clock::now();
+    unread_error_ |= error;
+    if (messages_.size() > 50) messages_.erase(messages_.begin());
+    const bool tagged = text.rfind("error: ", 0) == 0 || text.rfind("warning: ", 0) == 0;
+    std::fprintf(stderr, "%s%s\n", error && !tagged ? "error: " : "", text.c_str());
+}
+
+int run_viewer(const ViewerOptions& options) {
+    App app(options);
+    return app.run();
+}
+
+}  // namespace ptcr::ui
