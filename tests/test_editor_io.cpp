@@ -190,10 +190,7 @@ TEST_CASE("editor: save leaves out the meshes of deleted objects", "[editor]") {
     fs::remove(p);
 }
 
-// The environment and interior-medium fields are new in the scene contract; the native format
-// learns them on the lights/media branches. Expected to pass once those are merged (then drop
-// the [!mayfail] tag).
-TEST_CASE("editor: save then load round-trips sky, sun, fog, interior media and sampler", "[editor][!mayfail]") {
+TEST_CASE("editor: save then load round-trips sky, sun, fog, interior media and sampler", "[editor]") {
     Document doc(make_cornell_box());
     doc.begin_edit("environment");
     SceneDesc& s = doc.scene_for_edit();
