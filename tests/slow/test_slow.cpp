@@ -115,3 +115,61 @@ TEST_CASE("Specialized and all-effects kernels agree statistically on every buil
         if (n > 0) CHECK(z2 / n < 2.0);
     }
 }
+
+TEST_CASE("No NaN or Inf in 10^7 samples of hard cases", "[slow][robustness]") {
+    // Lights inside fog and touching surfaces, a delta sun and a 30-degree sun, and a scene at
+    // 1e-4 and at 1e4 scale: 2 x 10^6 camera samples each.
+    auto base = [](double scale) {
+        SceneDesc s;
+        MaterialId white = s.add_material(diffuse_material("white", Vec3(0.7f)));
+        MaterialId lamp = s.add_material(diffuse_material("lamp", Vec3(0.5f), Vec3(20.0f), true));
+        ObjectDesc floor;
+        floor.shape = ShapeKind::Quad;
+        floor.material = white;
+        floor.transform = scale_matrix(Vec3d(4.0 * scale));
+        s.add_object(floor);
+        ObjectDesc ball;
+        ball.shape = ShapeKind::Sphere;
+        ball.material = lamp;  // an emitter resting on the floor: it touches the surface
+        ball.transform = compose_trs(Vec3d(0, 0.3, 0) * scale, {0, 0, 0}, Vec3d(0.3 * scale));
+        s.add_object(ball);
+        CameraDesc c;
+        c.position = Vec3d(0, 1.5, 3) * scale;
+        c.target = Vec3d(0, 0.3, 0) * scale;
+        s.add_camera(c);
+        return s;
+    };
+    std::vector<std::pair<std::string, SceneDesc>> cases;
+    {
+        SceneDesc s = base(1.0);
+        s.fog.enabled = true;
+        s.fog.medium.sigma_s = Vec3(0.8f);
+        s.fog.medium.sigma_a = Vec3(0.1f, 0.0f, 0.3f);
+        s.fog.medium.g = 0.95f;
+        cases.emplace_back("light in fog, touching the floor", s);
+    }
+    for (float diameter : {0.0f, 30.0f}) {
+        SceneDesc s = base(1.0);
+        s.background.kind = BackgroundDesc::Kind::Sky;
+        s.background.color = Vec3(1.0f);
+        s.sun.enabled = true;
+        s.sun.elevation_deg = 20.0f;
+        s.sun.angular_diameter_deg = diameter;
+        cases.emplace_back("sun of " + std::to_string(diameter) + " degrees", s);
+    }
+    cases.emplace_back("scale 1e-4", base(1e-4));
+    cases.emplace_back("scale 1e4", base(1e4));
+    for (auto& [name, s] : cases) {
+        Diagnostics d;
+        auto scene = RenderScene::bake(s, {}, d);
+        RenderSettings rs;
+        rs.width = rs.height = 64;
+        rs.spp = 500;  // 64 x 64 x 500 = 2.05 M samples
+        Camera cam(s.cameras[0], 64, 64);
+        RenderSession session(scene, cam, rs);
+        session.run();
+        INFO(name);
+        CHECK(session.progress().invalid_samples == 0);
+        CHECK(session.progress().pixel_samples == 64u * 64u * 500u);
+    }
+}
