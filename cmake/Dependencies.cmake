@@ -12,3 +12,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 if(PTCR_BUILD_TESTS)
   find_package(Catch2 REQUIRED)
 endif()
+# Optional: Embree 3 for `ptcr bench` comparisons (defines PTCR_HAVE_EMBREE when found).
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  message(STATUS "Embree ${embree_VERSION}: ptcr bench compares against it")
+endif()

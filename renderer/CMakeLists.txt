@@ -25,7 +25,10 @@ add_library(ptcr_renderer STATIC
   texture.cpp
   tonemap.cpp
   triangle.cpp
+  wide_bvh.cpp
 )
+# The SIMD triangle test reproduces the scalar one bit for bit: no fused multiply-adds in either.
+set_source_files_properties(triangle.cpp wide_bvh.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(ptcr_renderer
   PUBLIC ptcr_engine OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr)

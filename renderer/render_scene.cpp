@@ -185,6 +185,9 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     for (const Aabb& b : bounds) s.bounds_.grow(b);
     auto t0 = std::chrono::steady_clock::now();
     s.bvh_.build(bounds);
+    static_assert(sizeof(TriangleVerts) == 3 * sizeof(Vec3));
+    s.wide_.build(s.bvh_, s.tris_.empty() ? nullptr : &s.tris_[0].p0, static_cast<uint32_t>(s.tris_.size()));
+    s.scalar_traversal_ = opt.scalar_traversal;
     s.bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s.use_bvh_ = opt.use_bvh;
 
@@ -207,6 +210,22 @@ float RenderScene::intersect_prim(uint32_t prim, const Ray& ray, float t_max, Pr
     auto h = intersect_sphere(spheres_[prim - ntri], ray, t_max);
     if (!h) return kInfinity;
     if (hit) *hit = PrimHit{h->t, prim, 0.0f, 0.0f, h->p_object};
+    return h->t;
+}
+
+namespace {
+struct SphereHitCtx {
+    const RenderScene* scene;
+    Vec3d p_object;  // of the last (hence closest) sphere hit recorded
+};
+}  // namespace
+
+float RenderScene::sphere_test(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
+    auto* c = static_cast<SphereHitCtx*>(ctx);
+    const RenderScene& s = *c->scene;
+    auto h = intersect_sphere(s.spheres_[prim - static_cast<uint32_t>(s.tris_.size())], ray, t_max);
+    if (!h) return kInfinity;
+    c->p_object = h->p_object;
     return h->t;
 }
 
@@ -237,7 +256,12 @@ std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, 
         return t;
     };
     if (use_bvh_) {
-        bvh_.traverse(ray, t_max, test);
+        SphereHitCtx ctx{this, Vec3d(0.0)};
+        WideHit wh;
+        if (!wide_.intersect(ray, t_max, &wh, {&RenderScene::sphere_test, &ctx}, scalar_traversal_))
+            return std::nullopt;
+        best = PrimHit{wh.t, wh.prim, wh.b1, wh.b2, ctx.p_object};
+        found = true;
     } else {
         for (uint32_t p = 0; p < info_.size(); ++p) {
             float t = test(p, t_max);
@@ -256,7 +280,10 @@ bool RenderScene::occluded(const Ray& caller_ray, float t_max) const {
     const float scale = unit.scale;
     t_max *= scale;
     auto test = [&](uint32_t prim, float tm) { return intersect_prim(prim, ray, tm, nullptr) < tm; };
-    if (use_bvh_) return bvh_.traverse_any(ray, t_max, test);
+    if (use_bvh_) {
+        SphereHitCtx ctx{this, Vec3d(0.0)};
+        return wide_.occluded(ray, t_max, {&RenderScene::sphere_test, &ctx}, scalar_traversal_);
+    }
     for (uint32_t p = 0; p < info_.size(); ++p)
         if (test(p, t_max)) return true;
     return false;

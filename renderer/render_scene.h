@@ -16,6 +16,7 @@
 #include "renderer/medium.h"
 #include "renderer/sphere.h"
 #include "renderer/texture.h"
+#include "renderer/wide_bvh.h"
 
 namespace ptcr {
 
@@ -57,6 +58,7 @@ struct MaterialPoint {
 struct BakeOptions {
     std::optional<Vec3> background_override;  ///< replaces the scene's background
     bool use_bvh = true;  ///< false: brute-force every primitive (to show what the BVH buys)
+    bool scalar_traversal = false;  ///< force the scalar path of the wide BVH (tests, benchmarks)
 };
 
 class RenderScene {
@@ -96,6 +98,8 @@ public:
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
     const Bvh& bvh() const { return bvh_; }
+    /// The 4-wide SIMD BVH that intersect() and occluded() traverse (collapsed from bvh()).
+    const WideBvh& wide_bvh() const { return wide_; }
     size_t triangle_count() const { return tris_.size(); }
     size_t sphere_count() const { return spheres_.size(); }
     const TriangleVerts& triangle(size_t i) const { return tris_[i]; }
@@ -112,6 +116,7 @@ private:
     };
     float intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const;
     SurfaceInteraction make_interaction(const PrimHit& h, const Ray& ray) const;
+    static float sphere_test(void* ctx, uint32_t prim, const Ray& ray, float t_max);
 
     std::vector<TriangleVerts> tris_;
     std::vector<SphereShape> spheres_;
@@ -127,7 +132,9 @@ private:
     LightSampler light_sampler_;
     MediaSet media_;
     Bvh bvh_;
+    WideBvh wide_;
     bool use_bvh_ = true;
+    bool scalar_traversal_ = false;
     SceneLighting lighting_;
     EffectSet effects_;
     Aabb bounds_;

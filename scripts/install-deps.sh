@@ -16,7 +16,15 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+# Optional: Intel Embree 3, the reference backend of `ptcr bench` (everything builds without it).
+optional=(libembree-dev)
+opt_missing=()
+for p in "${optional[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    opt_missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && [ ${#opt_missing[@]} -eq 0 ] && exit 0
 
 if ! command -v apt-get >/dev/null; then
   echo "error: missing packages (${missing[*]}) and no apt-get; install them by hand" >&2
@@ -28,7 +36,13 @@ if [ "$(id -u)" -ne 0 ]; then
     echo "error: need root or sudo to install: ${missing[*]}" >&2; exit 1
   fi
 fi
-echo "installing: ${missing[*]}"
+echo "installing: ${missing[*]} ${opt_missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ ${#opt_missing[@]} -gt 0 ]; then
+  $SUDO apt-get install -y -qq --no-install-recommends "${opt_missing[@]}" ||
+    echo "note: optional ${opt_missing[*]} not installed (ptcr bench runs without Embree)"
+fi

@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
@@ -53,5 +54,16 @@ void add_info_command(CLI::App& app, InfoOptions& opt);
 int run_info(const InfoOptions& opt);
 
 int run_scenes();
+
+struct BenchOptions {
+    std::vector<std::string> scenes;
+    std::string json;
+    int threads = 0;  ///< 0 = hardware threads
+    int rays = 200000;
+    bool no_embree = false;
+    bool sweep = false, sweep_only = false;
+};
+void add_bench_command(CLI::App& app, BenchOptions& opt);
+int run_bench(const BenchOptions& opt);
 
 }  // namespace ptcr::cli

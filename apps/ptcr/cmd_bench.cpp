@@ -1,0 +1,426 @@
+// `ptcr bench [SCENE...]`: ray throughput of our wide SIMD BVH, its scalar path, the binary BVH,
+// brute force and (when built with it) Intel Embree 3, all on the same ray sets, after checking
+// that they agree on the hits.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "bench_embree.h"
+#include "cli_common.h"
+#include "commands.h"
+#include "engine/builtin_scenes.h"
+#include "renderer/camera.h"
+#include "renderer/render_scene.h"
+#include "renderer/sampler.h"
+#include "renderer/sampling.h"
+#include "renderer/triangle.h"
+
+namespace ptcr::cli {
+
+void add_bench_command(CLI::App& app, BenchOptions& opt) {
+    CLI::App* cmd = app.add_subcommand(
+        "bench", "Ray throughput of the BVH backends (ours SIMD/scalar, brute force, Embree) on the same rays");
+    cmd->add_option("scenes", opt.scenes, "Scene files or builtin:NAME (default: the built-ins)");
+    cmd->add_option("--json", opt.json, "Write one record per scene x backend x rays x threads");
+    cmd->add_option("--threads", opt.threads, "Threads for the all-thread run (default: hardware)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--rays", opt.rays, "Rays per set (default 200000)")->check(CLI::PositiveNumber);
+    cmd->add_flag("--no-embree", opt.no_embree, "Skip Embree even when built with it");
+    cmd->add_flag("--sweep", opt.sweep, "Also run the BVH-vs-brute-force sweep (16..16384 triangles)");
+    cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct BenchRay {
+    Ray ray;      // unit direction, skip_prim = kNoPrim: every backend sees the same query
+    float t_max;
+};
+struct RaySets {
+    std::vector<BenchRay> primary, diffuse, shadow;
+};
+struct HitRec {
+    float t;
+    uint32_t prim;  // kNoPrim: miss
+};
+
+// Primary rays from the camera (random film positions), diffuse = cosine bounces from their
+// hits, shadow = from the hits towards random points on emissive triangles (or in the bounds).
+RaySets make_rays(const RenderScene& scene, const Camera& cam, size_t n) {
+    RaySets rs;
+    IndependentSampler smp(7);
+    std::vector<uint32_t> emitters;
+    for (uint32_t p = 0; p < scene.triangle_count(); ++p)
+        if (scene.prim_info(p).light >= 0) emitters.push_back(p);
+    const Aabb b = scene.bounds();
+    std::vector<SurfacePoint> hits;
+    for (size_t i = 0; i < n; ++i) {
+        smp.start(0, i);
+        Ray r = cam.generate_ray(smp.get1d() * float(cam.width()), smp.get1d() * float(cam.height()), smp.get2d());
+        rs.primary.push_back({{r.o, r.d}, kInfinity});
+        if (auto si = scene.intersect(r)) hits.push_back(si->sp);
+    }
+    for (size_t i = 0; i < n && !hits.empty(); ++i) {
+        smp.start(1, i);
+        const SurfacePoint& sp = hits[i % hits.size()];
+        Vec3 w = sample_cosine_hemisphere(smp.get2d());
+        Vec3 d = glm::normalize(Frame::from_z(sp.ng).from_local(w));
+        if (smp.get1d() < 0.5f) d = -d;  // either side (the hit may face away from the camera)
+        rs.diffuse.push_back({{offset_ray_origin(sp, d), d}, kInfinity});
+        Vec3 target;
+        if (!emitters.empty()) {
+            const TriangleVerts& t = scene.triangle(emitters[size_t(smp.get1d() * float(emitters.size())) % emitters.size()]);
+            Vec2 u = smp.get2d();
+            if (u.x + u.y > 1.0f) u = Vec2(1.0f) - u;
+            target = t.p0 + u.x * (t.p1 - t.p0) + u.y * (t.p2 - t.p0);
+        } else {
+            Vec3 u(smp.get1d(), smp.get1d(), smp.get1d());
+            target = b.lo + u * (b.hi - b.lo);
+        }
+        Vec3 o = offset_ray_origin(sp, target - sp.p);
+        Vec3 dd = target - o;
+        float len = glm::length(dd);
+        if (!(len > 0.0f)) continue;
+        rs.shadow.push_back({{o, dd / len}, len * 0.999f});  // stop short of the light itself
+    }
+    return rs;
+}
+
+struct Backend {
+    std::string name;
+    std::function<HitRec(const Ray&, float)> closest;
+    std::function<bool(const Ray&, float)> any;
+    double build_ms = 0.0;
+    size_t max_prims = ~size_t(0);  // brute force: only on small scenes
+};
+
+// Throughput in Mrays/s over `rays` with `threads` threads (chunks handed out dynamically).
+template <class Fn>
+double run_rays(const std::vector<BenchRay>& rays, int threads, Fn&& fn) {
+    std::atomic<size_t> next{0};
+    std::atomic<uint64_t> sink{0};
+    auto work = [&] {
+        uint64_t local = 0;
+        for (;;) {
+            size_t b = next.fetch_add(1024);
+            if (b >= rays.size()) break;
+            size_t e = std::min(rays.size(), b + 1024);
+            for (size_t i = b; i < e; ++i) local += fn(rays[i]);
+        }
+        sink += local;
+    };
+    auto t0 = Clock::now();
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+    double sec = seconds_since(t0);
+    return double(rays.size()) / sec * 1e-6;
+}
+
+struct Mismatch {
+    size_t count = 0, checked = 0;
+};
+Mismatch compare(const std::vector<HitRec>& ref, const std::vector<HitRec>& got) {
+    Mismatch m;
+    for (size_t i = 0; i < std::min(ref.size(), got.size()); ++i) {
+        ++m.checked;
+        const HitRec &a = ref[i], &b = got[i];
+        if (a.prim == kNoPrim && b.prim == kNoPrim) continue;
+        bool same_t = a.prim != kNoPrim && b.prim != kNoPrim &&
+                      std::fabs(a.t - b.t) <= 1e-4f * std::max(1.0f, std::fabs(a.t));
+        if (a.prim == b.prim && same_t) continue;
+        if (same_t) continue;  // a tie: another primitive at the same distance (shared edge)
+        ++m.count;
+    }
+    return m;
+}
+
+HitRec scalar_prim(const RenderScene& s, uint32_t prim, const Ray& ray, float t_max) {
+    const auto ntri = static_cast<uint32_t>(s.triangle_count());
+    if (prim < ntri) {
+        const TriangleVerts& t = s.triangle(prim);
+        auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2);
+        return h ? HitRec{h->t, prim} : HitRec{kInfinity, kNoPrim};
+    }
+    auto h = intersect_sphere(s.sphere(prim - ntri), ray, t_max);
+    return h ? HitRec{h->t, prim} : HitRec{kInfinity, kNoPrim};
+}
+
+float sphere_only(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
+    const auto& s = *static_cast<const RenderScene*>(ctx);
+    return scalar_prim(s, prim, ray, t_max).t;
+}
+
+std::vector<Backend> make_backends(const RenderScene& s, const BenchOptions& opt, int threads,
+                                   EmbreeScene* embree) {
+    (void)threads;
+    std::vector<Backend> out;
+    if (embree && !opt.no_embree) {
+        Backend b;
+        b.name = "embree";
+        b.build_ms = embree->build_ms();
+        b.closest = [embree](const Ray& r, float tm) {
+            uint32_t prim;
+            float t = embree->intersect(r, tm, &prim);
+            return t < tm ? HitRec{t, prim} : HitRec{kInfinity, kNoPrim};
+        };
+        b.any = [embree](const Ray& r, float tm) { return embree->occluded(r, tm); };
+        out.push_back(std::move(b));
+    }
+    OtherPrimTest other{&sphere_only, const_cast<RenderScene*>(&s)};
+    const WideBvh& w = s.wide_bvh();
+    for (bool scalar : {false, true}) {
+        Backend b;
+        b.name = scalar ? "scalar" : "simd";
+        b.closest = [&w, other, scalar](const Ray& r, float tm) {
+            WideHit h;
+            return w.intersect(r, tm, &h, other, scalar) ? HitRec{h.t, h.prim} : HitRec{kInfinity, kNoPrim};
+        };
+        b.any = [&w, other, scalar](const Ray& r, float tm) { return w.occluded(r, tm, other, scalar); };
+        out.push_back(std::move(b));
+    }
+    {
+        Backend b;
+        b.name = "binary";
+        b.closest = [&s](const Ray& r, float tm) {
+            HitRec best{kInfinity, kNoPrim};
+            s.bvh().traverse(r, tm, [&](uint32_t p, float t_max) {
+                HitRec h = scalar_prim(s, p, r, t_max);
+                if (h.t < t_max) best = h;
+                return h.t;
+            });
+            return best;
+        };
+        b.any = [&s](const Ray& r, float tm) {
+            return s.bvh().traverse_any(r, tm, [&](uint32_t p, float t_max) { return scalar_prim(s, p, r, t_max).t < t_max; });
+        };
+        out.push_back(std::move(b));
+    }
+    {
+        Backend b;
+        b.name = "brute";
+        b.max_prims = 20000;
+        const auto n = static_cast<uint32_t>(s.triangle_count() + s.sphere_count());
+        b.closest = [&s, n](const Ray& r, float tm) {
+            HitRec best{kInfinity, kNoPrim};
+            for (uint32_t p = 0; p < n; ++p) {
+                HitRec h = scalar_prim(s, p, r, tm);
+                if (h.t < tm) { best = h; tm = h.t; }
+            }
+            return best;
+        };
+        b.any = [&s, n](const Ray& r, float tm) {
+            for (uint32_t p = 0; p < n; ++p)
+                if (scalar_prim(s, p, r, tm).t < tm) return true;
+            return false;
+        };
+        out.push_back(std::move(b));
+    }
+    return out;
+}
+
+const Backend& find(const std::vector<Backend>& bes, const std::string& name) {
+    for (const Backend& b : bes)
+        if (b.name == name) return b;
+    return bes.front();
+}
+
+void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOptions& opt, int threads,
+                 nlohmann::json& records) {
+    Diagnostics diag;
+    auto t_bake = Clock::now();
+    auto scene = RenderScene::bake(desc, {}, diag);
+    double bake_s = seconds_since(t_bake);
+    const RenderScene& s = *scene;
+    const size_t prims = s.triangle_count() + s.sphere_count();
+    if (prims == 0) { std::printf("%s: no geometry\n", name.c_str()); return; }
+
+    // Build times: the binary SAH tree, then its collapse into the wide tree (both threaded).
+    std::vector<Aabb> bounds;
+    for (size_t i = 0; i < s.triangle_count(); ++i) {
+        Aabb a; const TriangleVerts& t = s.triangle(i);
+        a.grow(t.p0); a.grow(t.p1); a.grow(t.p2);
+        bounds.push_back(a);
+    }
+    for (size_t i = 0; i < s.sphere_count(); ++i) bounds.push_back(s.sphere(i).bounds());
+    BvhBuildOptions bo;
+    bo.threads = threads;
+    Bvh bin;
+    auto t0 = Clock::now();
+    bin.build(bounds, bo);
+    double bin_ms = seconds_since(t0) * 1e3;
+    WideBvh wide;
+    t0 = Clock::now();
+    wide.build(bin, s.triangle_count() ? &s.triangle(0).p0 : nullptr, static_cast<uint32_t>(s.triangle_count()));
+    double wide_ms = bin_ms + seconds_since(t0) * 1e3;
+
+    std::unique_ptr<EmbreeScene> embree;
+    if (!opt.no_embree) embree = EmbreeScene::create(s, threads);
+
+    const Aabb b = s.bounds();
+    std::string cam_error;
+    auto cd = choose_camera(desc, "", Vec3d(b.lo), Vec3d(b.hi), &cam_error);
+    if (!cd) { std::printf("%s: %s\n", name.c_str(), cam_error.c_str()); return; }
+    Camera cam(*cd, 960, 720);
+    RaySets rs = make_rays(s, cam, static_cast<size_t>(opt.rays));
+    auto backends = make_backends(s, opt, threads, embree.get());
+    for (Backend& be : backends) {
+        if (be.name == "simd" || be.name == "scalar") be.build_ms = wide_ms;
+        if (be.name == "binary") be.build_ms = bin_ms;
+    }
+
+    WideBvhStats ws = wide.stats();
+    size_t bin_bytes = bin.nodes().size() * sizeof(BvhNode) + bin.prim_order().size() * 4;
+    std::printf("\n%s: %zu triangles, %zu spheres (bake %.0f ms)\n", name.c_str(), s.triangle_count(),
+                s.sphere_count(), bake_s * 1e3);
+    std::printf("  wide BVH: build %.1f ms (binary %.1f + collapse), %zu nodes, %zu packets (%.0f%% lanes used), "
+                "SAH %.2f, %.1f bytes/prim\n", wide_ms, bin_ms, ws.nodes, ws.packets,
+                100.0 * double(ws.lanes_used) / double(std::max<size_t>(1, 4 * ws.packets)), ws.sah_cost,
+                double(ws.bytes) / double(prims));
+    std::printf("  binary BVH: %zu nodes, %.1f bytes/prim\n", bin.nodes().size(), double(bin_bytes) / double(prims));
+    if (embree) std::printf("  embree: build %.1f ms, %.1f bytes/prim\n", embree->build_ms(),
+                            double(embree->bytes()) / double(prims));
+
+    struct Kind { const char* name; const std::vector<BenchRay>* rays; bool shadow; };
+    const Kind kinds[] = {{"primary", &rs.primary, false}, {"diffuse", &rs.diffuse, false}, {"shadow", &rs.shadow, true}};
+    std::printf("  %-8s %-8s %10s %10s %10s  %s\n", "backend", "rays", "1T Mrays/s", "NT Mrays/s", "vs embree", "hits differ");
+    std::vector<double> embree_1t(3, 0.0);  // embree runs first, so the others compare with it
+    for (const Backend& be : backends) {
+        if (prims > be.max_prims) continue;
+        for (int k = 0; k < 3; ++k) {
+            const Kind& kind = kinds[k];
+            std::vector<BenchRay> rays = *kind.rays;
+            if (be.name == "brute") rays.resize(std::min(rays.size(), size_t(2e7 / double(prims)) + 100));
+            // Check against brute force where it runs, else against the binary BVH (the simd
+            // and scalar paths are also checked against each other bit for bit in the tests).
+            const Backend& ref = prims <= 20000 && be.name != "brute" ? find(backends, "brute")
+                                 : be.name == "binary"                ? find(backends, "simd")
+                                                                      : find(backends, "binary");
+            Mismatch mm;
+            const size_t ncheck = ref.name == "brute" || be.name == "brute"
+                                      ? std::min(rays.size(), size_t(2e7 / double(prims)) + 100) : rays.size();
+            const std::vector<BenchRay> check(rays.begin(), rays.begin() + std::ptrdiff_t(ncheck));
+            if (kind.shadow) {
+                for (const BenchRay& r : check) {
+                    ++mm.checked;
+                    if (be.any(r.ray, r.t_max) != ref.any(r.ray, r.t_max)) ++mm.count;
+                }
+            } else {
+                std::vector<HitRec> a, g;
+                for (const BenchRay& r : check) {
+                    a.push_back(ref.closest(r.ray, r.t_max));
+                    g.push_back(be.closest(r.ray, r.t_max));
+                }
+                mm = compare(a, g);
+            }
+            double rate[2];
+            const int tcounts[2] = {1, threads};
+            for (int ti = 0; ti < 2; ++ti) {
+                if (kind.shadow) {
+                    rate[ti] = run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.any(r.ray, r.t_max) ? 1 : 0; });
+                } else {
+                    rate[ti] = run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+                }
+                records.push_back({{"scene", name}, {"triangles", s.triangle_count()}, {"spheres", s.sphere_count()},
+                                   {"backend", be.name}, {"rays", kind.name}, {"threads", tcounts[ti]},
+                                   {"mrays_per_s", rate[ti]}, {"build_ms", be.build_ms}, {"ray_count", rays.size()},
+                                   {"hits_differ", mm.count}, {"hits_checked", mm.checked},
+                                   {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? bin.nodes().size() : ws.nodes},
+                                   {"sah_cost", be.name == "simd" || be.name == "scalar" ? ws.sah_cost : 0.0},
+                                   {"bytes_per_prim", be.name == "embree" ? double(embree->bytes()) / double(prims)
+                                                      : be.name == "brute" ? 0.0
+                                                      : be.name == "binary" ? double(bin_bytes) / double(prims)
+                                                                            : double(ws.bytes) / double(prims)}});
+            }
+            if (be.name == "embree") embree_1t[size_t(k)] = rate[0];
+            char vs[32] = "";
+            if (embree_1t[size_t(k)] > 0.0) std::snprintf(vs, sizeof vs, "%.2fx", rate[0] / embree_1t[size_t(k)]);
+            std::printf("  %-8s %-8s %10.2f %10.2f %10s  %zu/%zu\n", be.name.c_str(), kind.name, rate[0], rate[1], vs,
+                        mm.count, mm.checked);
+        }
+    }
+}
+
+// The thesis's Table 3.3: a square of 16..16384 triangles, BVH against brute force.
+void sweep(const BenchOptions& opt, nlohmann::json& records) {
+    std::printf("\nBVH vs brute force (square of k triangles, rays from above, one thread)\n");
+    std::printf("  %8s %12s %12s %12s %9s\n", "tris", "simd", "binary", "brute", "simd/brute");
+    for (int k = 4; k <= 128; k *= 2) {
+        SceneDesc sd;
+        MeshDesc m;
+        const int cols = k, rows = k / 2;  // k * k/2 cells, two triangles each: k^2 triangles
+        for (int y = 0; y <= rows; ++y)
+            for (int x = 0; x <= cols; ++x)
+                m.positions.emplace_back(float(x) / float(cols) * 2.0f - 1.0f, float(y) / float(rows) * 2.0f - 1.0f, 0.0f);
+        for (int y = 0; y < rows; ++y)
+            for (int x = 0; x < cols; ++x) {
+                uint32_t i0 = uint32_t(y * (cols + 1) + x), i1 = i0 + 1, i2 = i0 + uint32_t(cols + 1), i3 = i2 + 1;
+                m.indices.insert(m.indices.end(), {i0, i1, i3, i0, i3, i2});
+            }
+        ObjectDesc o;
+        o.mesh = sd.add_mesh(std::move(m));
+        sd.add_object(o);
+        Diagnostics d;
+        auto s = RenderScene::bake(sd, {}, d);
+        std::vector<BenchRay> rays;
+        IndependentSampler smp(3);
+        for (int i = 0; i < opt.rays; ++i) {
+            smp.start(0, uint64_t(i));
+            Vec3 org(4.0f * smp.get1d() - 2.0f, 4.0f * smp.get1d() - 2.0f, 3.0f);
+            Vec3 tgt(2.0f * smp.get1d() - 1.0f, 2.0f * smp.get1d() - 1.0f, 0.0f);
+            rays.push_back({{org, glm::normalize(tgt - org)}, kInfinity});
+        }
+        auto bes = make_backends(*s, opt, 1, nullptr);
+        const size_t tris = s->triangle_count();
+        double rate[3];
+        const char* const pick[3] = {"simd", "binary", "brute"};
+        for (int j = 0; j < 3; ++j) {
+            const Backend& be = find(bes, pick[j]);
+            std::vector<BenchRay> rr = rays;
+            if (be.name == "brute") rr.resize(std::min(rr.size(), size_t(2e7 / double(tris)) + 100));
+            rate[j] = run_rays(rr, 1, [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+            records.push_back({{"scene", "sweep"}, {"triangles", tris}, {"backend", be.name}, {"rays", "primary"},
+                               {"threads", 1}, {"mrays_per_s", rate[j]}, {"build_ms", 0.0}});
+        }
+        std::printf("  %8zu %12.2f %12.2f %12.3f %8.1fx\n", tris, rate[0], rate[1], rate[2], rate[0] / rate[2]);
+    }
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& opt) {
+    int threads = opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    nlohmann::json records = nlohmann::json::array();
+    std::printf("ptcr bench: %d rays per set, 1 and %d threads, embree %s, wide BVH %s\n", opt.rays, threads,
+                EmbreeScene::available() && !opt.no_embree ? "on" : "off",
+                WideBvh::has_simd() ? "SSE2" : "scalar only");
+    if (!opt.sweep_only) {
+        std::vector<std::string> specs = opt.scenes;
+        if (specs.empty())
+            for (const auto& b : builtin_scenes()) specs.push_back("builtin:" + b.name);
+        for (const std::string& spec : specs) {
+            auto desc = load_or_report(spec, true);
+            if (!desc) return kExitFailure;
+            bench_scene(spec, *desc, opt, threads, records);
+        }
+    }
+    if (opt.sweep || opt.sweep_only) sweep(opt, records);
+    if (!opt.json.empty()) {
+        std::ofstream f(opt.json);
+        f << records.dump(1) << "\n";
+        if (!f) { std::fprintf(stderr, "error: cannot write %s\n", opt.json.c_str()); return kExitFailure; }
+    }
+    return kExitOk;
+}
+
+}  // namespace ptcr::cli
