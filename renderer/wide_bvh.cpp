@@ -310,7 +310,9 @@ struct SimdKernel {
 #endif
 
 // ---- traversal -------------------------------------------------------------------------------
-constexpr int kStackSize = 256;  // <= 3 entries per level, depth <= 64
+constexpr int kStackSize = 256;
+// Any-hit also visits the nearest children first: blockers near the origin are found sooner.
+constexpr bool kSortAnyHit = true;  // <= 3 entries per level, depth <= 64
 
 // Tests the packets [first, first + count) and narrows t_max to the closest hit (any = stop at
 // the first hit). Returns true if something was hit.
@@ -372,7 +374,7 @@ bool traverse(const std::vector<WideNode>& nodes, const std::vector<TriPacket>& 
             unsigned mask = K::boxes(n, r, t_max, dist);
             if (!mask) { leaf = false; break; }
             int idx[4], k = 0;
-            if (kAny) {
+            if (kAny && !kSortAnyHit) {
                 for (int s = 0; s < 4; ++s)
                     if (mask >> s & 1u) idx[k++] = s;
             } else {

@@ -5,6 +5,7 @@ include(Catch)
 add_executable(ptcr_tests
   main.cpp
   test_bvh.cpp
+  test_wide_bvh.cpp
   test_geometry.cpp
   test_sampling.cpp
   test_sobol.cpp

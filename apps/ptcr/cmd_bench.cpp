@@ -10,6 +10,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <ctime>
 
 #include "bench_embree.h"
 #include "cli_common.h"
@@ -33,6 +34,9 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
     cmd->add_option("--rays", opt.rays, "Rays per set (default 200000)")->check(CLI::PositiveNumber);
     cmd->add_flag("--no-embree", opt.no_embree, "Skip Embree even when built with it");
     cmd->add_flag("--sweep", opt.sweep, "Also run the BVH-vs-brute-force sweep (16..16384 triangles)");
+    cmd->add_option("--backend", opt.backends, "Only these backends (simd, scalar, binary, brute, embree)");
+    cmd->add_option("--kind", opt.kinds, "Only these ray sets (primary, diffuse, shadow)");
+    cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
 }
 
@@ -103,12 +107,25 @@ struct Backend {
     size_t max_prims = ~size_t(0);  // brute force: only on small scenes
 };
 
-// Throughput in Mrays/s over `rays` with `threads` threads (chunks handed out dynamically).
+double thread_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct Rate {
+    double wall = 0.0;  // Mrays/s of wall-clock time
+    double cpu = 0.0;   // Mrays per CPU-second summed over the threads (robust on a loaded machine)
+};
+
+// Throughput over `rays` with `threads` threads (chunks handed out dynamically).
 template <class Fn>
-double run_rays(const std::vector<BenchRay>& rays, int threads, Fn&& fn) {
+Rate run_rays(const std::vector<BenchRay>& rays, int threads, Fn&& fn) {
     std::atomic<size_t> next{0};
     std::atomic<uint64_t> sink{0};
+    std::atomic<long long> cpu_ns{0};
     auto work = [&] {
+        double c0 = thread_cpu_seconds();
         uint64_t local = 0;
         for (;;) {
             size_t b = next.fetch_add(1024);
@@ -117,6 +134,7 @@ double run_rays(const std::vector<BenchRay>& rays, int threads, Fn&& fn) {
             for (size_t i = b; i < e; ++i) local += fn(rays[i]);
         }
         sink += local;
+        cpu_ns += static_cast<long long>((thread_cpu_seconds() - c0) * 1e9);
     };
     auto t0 = Clock::now();
     std::vector<std::thread> pool;
@@ -124,7 +142,8 @@ double run_rays(const std::vector<BenchRay>& rays, int threads, Fn&& fn) {
     work();
     for (auto& th : pool) th.join();
     double sec = seconds_since(t0);
-    return double(rays.size()) / sec * 1e-6;
+    double cpu = double(cpu_ns.load()) * 1e-9;
+    return {double(rays.size()) / sec * 1e-6, cpu > 0.0 ? double(rays.size()) / cpu * 1e-6 : 0.0};
 }
 
 struct Mismatch {
@@ -293,12 +312,18 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
 
     struct Kind { const char* name; const std::vector<BenchRay>* rays; bool shadow; };
     const Kind kinds[] = {{"primary", &rs.primary, false}, {"diffuse", &rs.diffuse, false}, {"shadow", &rs.shadow, true}};
-    std::printf("  %-8s %-8s %10s %10s %10s  %s\n", "backend", "rays", "1T Mrays/s", "NT Mrays/s", "vs embree", "hits differ");
+    std::printf("  Mrays/s per wall-clock second and per CPU-second (the latter is robust on a loaded machine)\n");
+    std::printf("  %-8s %-8s %10s %10s %10s %10s %9s  %s\n", "backend", "rays", "1T wall", "1T cpu", "NT wall", "NT cpu",
+                "vs embree", "hits differ");
     std::vector<double> embree_1t(3, 0.0);  // embree runs first, so the others compare with it
+    auto wanted = [](const std::vector<std::string>& list, const std::string& n) {
+        return list.empty() || std::find(list.begin(), list.end(), n) != list.end();
+    };
     for (const Backend& be : backends) {
-        if (prims > be.max_prims) continue;
+        if (prims > be.max_prims || !wanted(opt.backends, be.name)) continue;
         for (int k = 0; k < 3; ++k) {
             const Kind& kind = kinds[k];
+            if (!wanted(opt.kinds, kind.name)) continue;
             std::vector<BenchRay> rays = *kind.rays;
             if (be.name == "brute") rays.resize(std::min(rays.size(), size_t(2e7 / double(prims)) + 100));
             // Check against brute force where it runs, else against the binary BVH (the simd
@@ -307,7 +332,8 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                                  : be.name == "binary"                ? find(backends, "simd")
                                                                       : find(backends, "binary");
             Mismatch mm;
-            const size_t ncheck = ref.name == "brute" || be.name == "brute"
+            const size_t ncheck = opt.no_check ? 0
+                                  : ref.name == "brute" || be.name == "brute"
                                       ? std::min(rays.size(), size_t(2e7 / double(prims)) + 100) : rays.size();
             const std::vector<BenchRay> check(rays.begin(), rays.begin() + std::ptrdiff_t(ncheck));
             if (kind.shadow) {
@@ -323,7 +349,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                 }
                 mm = compare(a, g);
             }
-            double rate[2];
+            Rate rate[2];
             const int tcounts[2] = {1, threads};
             for (int ti = 0; ti < 2; ++ti) {
                 if (kind.shadow) {
@@ -333,7 +359,8 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                 }
                 records.push_back({{"scene", name}, {"triangles", s.triangle_count()}, {"spheres", s.sphere_count()},
                                    {"backend", be.name}, {"rays", kind.name}, {"threads", tcounts[ti]},
-                                   {"mrays_per_s", rate[ti]}, {"build_ms", be.build_ms}, {"ray_count", rays.size()},
+                                   {"mrays_per_s", rate[ti].wall}, {"mrays_per_cpu_s", rate[ti].cpu},
+                                   {"build_ms", be.build_ms}, {"ray_count", rays.size()},
                                    {"hits_differ", mm.count}, {"hits_checked", mm.checked},
                                    {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? bin.nodes().size() : ws.nodes},
                                    {"sah_cost", be.name == "simd" || be.name == "scalar" ? ws.sah_cost : 0.0},
@@ -342,18 +369,18 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                                                       : be.name == "binary" ? double(bin_bytes) / double(prims)
                                                                             : double(ws.bytes) / double(prims)}});
             }
-            if (be.name == "embree") embree_1t[size_t(k)] = rate[0];
+            if (be.name == "embree") embree_1t[size_t(k)] = rate[0].cpu;
             char vs[32] = "";
-            if (embree_1t[size_t(k)] > 0.0) std::snprintf(vs, sizeof vs, "%.2fx", rate[0] / embree_1t[size_t(k)]);
-            std::printf("  %-8s %-8s %10.2f %10.2f %10s  %zu/%zu\n", be.name.c_str(), kind.name, rate[0], rate[1], vs,
-                        mm.count, mm.checked);
+            if (embree_1t[size_t(k)] > 0.0) std::snprintf(vs, sizeof vs, "%.2fx", rate[0].cpu / embree_1t[size_t(k)]);
+            std::printf("  %-8s %-8s %10.2f %10.2f %10.2f %10.2f %9s  %zu/%zu\n", be.name.c_str(), kind.name, rate[0].wall,
+                        rate[0].cpu, rate[1].wall, rate[1].cpu, vs, mm.count, mm.checked);
         }
     }
 }
 
 // The thesis's Table 3.3: a square of 16..16384 triangles, BVH against brute force.
 void sweep(const BenchOptions& opt, nlohmann::json& records) {
-    std::printf("\nBVH vs brute force (square of k triangles, rays from above, one thread)\n");
+    std::printf("\nBVH vs brute force (square of k triangles, rays from above, one thread, Mrays per CPU-second)\n");
     std::printf("  %8s %12s %12s %12s %9s\n", "tris", "simd", "binary", "brute", "simd/brute");
     for (int k = 4; k <= 128; k *= 2) {
         SceneDesc sd;
@@ -388,9 +415,10 @@ void sweep(const BenchOptions& opt, nlohmann::json& records) {
             const Backend& be = find(bes, pick[j]);
             std::vector<BenchRay> rr = rays;
             if (be.name == "brute") rr.resize(std::min(rr.size(), size_t(2e7 / double(tris)) + 100));
-            rate[j] = run_rays(rr, 1, [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+            Rate rt = run_rays(rr, 1, [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+            rate[j] = rt.cpu;
             records.push_back({{"scene", "sweep"}, {"triangles", tris}, {"backend", be.name}, {"rays", "primary"},
-                               {"threads", 1}, {"mrays_per_s", rate[j]}, {"build_ms", 0.0}});
+                               {"threads", 1}, {"mrays_per_s", rt.wall}, {"mrays_per_cpu_s", rt.cpu}, {"build_ms", 0.0}});
         }
         std::printf("  %8zu %12.2f %12.2f %12.3f %8.1fx\n", tris, rate[0], rate[1], rate[2], rate[0] / rate[2]);
     }

@@ -62,6 +62,8 @@ struct BenchOptions {
     int rays = 200000;
     bool no_embree = false;
     bool sweep = false, sweep_only = false;
+    bool no_check = false;
+    std::vector<std::string> backends, kinds;  ///< empty = all
 };
 void add_bench_command(CLI::App& app, BenchOptions& opt);
 int run_bench(const BenchOptions& opt);
