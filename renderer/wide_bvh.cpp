@@ -84,10 +84,6 @@ struct Collapser {
             uint32_t first = make_packets(ranges[bin_index]);
             nodes[node].child[slot] = WideNode::kLeafBit | first;
             nodes[node].packets[slot] = static_cast<uint32_t>(packets.size()) - first;
-        } else {
-            uint32_t c = collapse(bin_index);
-            nodes[node].child[slot] = c;
-            nodes[node].packets[slot] = 0;
         }
     }
 
@@ -99,9 +95,11 @@ struct Collapser {
         return n;
     }
 
-    // Wide node for the binary inner node `i`: its children, opened greedily (largest surface
-    // area first) until there are four.
-    uint32_t collapse(uint32_t i) {
+    // Fills wide node `index` from the binary inner node `i`: its children, opened greedily
+    // (largest surface area first) until there are four. The leaf children's packets, and then
+    // the inner children's nodes, are allocated next to each other: siblings share cache lines
+    // and DRAM pages, and one prefetch covers them.
+    void collapse(uint32_t index, uint32_t i) {
         uint32_t kids[4];
         int nk = 0;
         kids[nk++] = i + 1;
@@ -120,10 +118,18 @@ struct Collapser {
             kids[best] = open + 1;
             kids[nk++] = bin.nodes()[open].offset;
         }
-        auto index = static_cast<uint32_t>(nodes.size());
-        nodes.push_back(empty_node());
-        for (int k = 0; k < nk; ++k) set_child(index, k, kids[k]);
-        return index;
+        auto inner_first = static_cast<uint32_t>(nodes.size());
+        uint32_t n_inner = 0;
+        for (int k = 0; k < nk; ++k) {
+            set_child(index, k, kids[k]);
+            if (!is_leaf(kids[k])) {
+                nodes[index].child[k] = inner_first + n_inner++;
+                nodes[index].packets[k] = 0;
+            }
+        }
+        nodes.resize(nodes.size() + n_inner, empty_node());
+        for (int k = 0, j = 0; k < nk; ++k)
+            if (!is_leaf(kids[k])) collapse(inner_first + uint32_t(j++), kids[k]);
     }
 };
 
@@ -231,7 +237,11 @@ struct SimdKernel {
     // exactly zero (which the scalar test re-evaluates in double) are handed to the scalar test.
     static unsigned triangles(const TriPacket& pk, const Ray& ray, const RayPre& r, float t_max,
                               float t[4], float b1[4], float b2[4]) {
-        unsigned cand = tri_lanes(pk, ray);
+        __m128i prim = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.prim));
+        __m128i lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(pk.tri_mask));
+        lanes = _mm_andnot_si128(_mm_cmpeq_epi32(prim, _mm_set1_epi32(static_cast<int>(ray.skip_prim))), lanes);
+        lanes = _mm_andnot_si128(_mm_cmpeq_epi32(prim, _mm_set1_epi32(static_cast<int>(ray.skip_prim_end))), lanes);
+        unsigned cand = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(lanes)));
         if (!cand) return 0;
         const __m128 zero = _mm_setzero_ps();
         const __m128 ox = _mm_set1_ps(r.o[r.kx]), oy = _mm_set1_ps(r.o[r.ky]), oz = _mm_set1_ps(r.o[r.kz]);
@@ -253,6 +263,8 @@ struct SimdKernel {
         __m128 neg = _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(e0, zero), _mm_cmplt_ps(e1, zero)), _mm_cmplt_ps(e2, zero));
         __m128 pos = _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(e0, zero), _mm_cmpgt_ps(e1, zero)), _mm_cmpgt_ps(e2, zero));
         __m128 ok = _mm_andnot_ps(_mm_and_ps(neg, pos), _mm_castsi128_ps(_mm_set1_epi32(-1)));
+        // Most packets end here: the ray passes outside every triangle.
+        if (!edge_lanes && !(static_cast<unsigned>(_mm_movemask_ps(ok)) & cand)) return 0;
         __m128 det = _mm_add_ps(_mm_add_ps(e0, e1), e2);
         ok = _mm_and_ps(ok, _mm_cmpneq_ps(det, zero));
         ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_sub_ps(det, det), zero));  // finite
@@ -294,7 +306,7 @@ struct SimdKernel {
             _mm_storeu_ps(b2, vb2);
             hit = m;
         }
-        for (unsigned l = 0; l < 4; ++l) {
+        for (unsigned l = 0; edge_lanes && l < 4; ++l) {
             if (!(edge_lanes >> l & 1u)) continue;
             Vec3 p0(pk.v[0][l], pk.v[1][l], pk.v[2][l]);
             Vec3 p1(pk.v[3][l], pk.v[4][l], pk.v[5][l]);
@@ -316,8 +328,9 @@ constexpr bool kSortAnyHit = true;  // <= 3 entries per level, depth <= 64
 
 // Tests the packets [first, first + count) and narrows t_max to the closest hit (any = stop at
 // the first hit). Returns true if something was hit.
+
 template <class K, bool kAny>
-bool test_leaf(const std::vector<TriPacket>& packets, uint32_t first, uint32_t count, const Ray& ray,
+bool test_leaf(const TriPacket* packets, uint32_t first, uint32_t count, const Ray& ray,
                const RayPre& r, float& t_max, WideHit& best, const OtherPrimTest& other) {
     bool found = false;
     for (uint32_t p = first; p < first + count; ++p) {
@@ -353,7 +366,7 @@ bool test_leaf(const std::vector<TriPacket>& packets, uint32_t first, uint32_t c
 // Closest hit (children visited nearest first, farther ones culled by the current hit) or, with
 // kAny, any hit (children in slot order, stop at the first hit).
 template <class K, bool kAny>
-bool traverse(const std::vector<WideNode>& nodes, const std::vector<TriPacket>& packets, const Ray& ray,
+bool traverse(const WideNode* nodes, const TriPacket* packets, const Ray& ray,
               float t_max, WideHit* out, const OtherPrimTest& other) {
     const RayPre r = precompute(ray);
     uint32_t stack[kStackSize], stack_n[kStackSize];
@@ -385,6 +398,15 @@ bool traverse(const std::vector<WideNode>& nodes, const std::vector<TriPacket>& 
                         idx[j] = s;
                     }
             }
+            for (int j = 0; j < k; ++j) {  // the children's cache lines, while sorting out the rest
+                uint32_t c = n.child[idx[j]];
+                const char* line = c & WideNode::kLeafBit
+                                       ? reinterpret_cast<const char*>(packets + (c & ~WideNode::kLeafBit))
+                                       : reinterpret_cast<const char*>(nodes + c);
+                __builtin_prefetch(line);
+                __builtin_prefetch(line + 64);
+                if (c & WideNode::kLeafBit) __builtin_prefetch(line + 128);
+            }
             for (int j = k - 1; j >= 1; --j) {
                 int s = idx[j];
                 stack[sp] = n.child[s];
@@ -405,6 +427,32 @@ bool traverse(const std::vector<WideNode>& nodes, const std::vector<TriPacket>& 
     return found;
 }
 
+// The node and packet arrays start at a 64-byte boundary inside their vectors, so that a node
+// spans exactly two cache lines and a packet three (std::vector only aligns to 16 bytes, and
+// malloc's large blocks start 16 bytes into a page). One spare element makes room; the byte
+// offset is kept in its last bytes, so a copied vector still finds its data.
+template <class T>
+void realign(std::vector<T>& v) {
+    static_assert(sizeof(T) >= 64 + sizeof(uint32_t));
+    const size_t n = v.size();
+    std::vector<T> out(n + 1);
+    auto* bytes = reinterpret_cast<unsigned char*>(out.data());
+    auto off = static_cast<uint32_t>((64 - reinterpret_cast<uintptr_t>(bytes) % 64) % 64);
+    if (n) std::memmove(bytes + off, v.data(), n * sizeof(T));
+    std::memcpy(bytes + (n + 1) * sizeof(T) - sizeof(uint32_t), &off, sizeof(uint32_t));
+    v.swap(out);
+}
+
+template <class T>
+const T* view(const std::vector<T>& v, size_t* n) {
+    *n = v.empty() ? 0 : v.size() - 1;
+    if (v.empty()) return nullptr;
+    auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+    uint32_t off;
+    std::memcpy(&off, bytes + v.size() * sizeof(T) - sizeof(uint32_t), sizeof(uint32_t));
+    return reinterpret_cast<const T*>(bytes + off);
+}
+
 }  // namespace
 
 void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri) {
@@ -421,29 +469,33 @@ void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri) {
         nodes_.push_back(Collapser::empty_node());
         c.set_child(0, 0, 0);
     } else {
-        c.collapse(0);
+        nodes_.push_back(Collapser::empty_node());
+        c.collapse(0, 0);
     }
+    realign(nodes_);
+    realign(packets_);
 }
 
 bool WideBvh::has_simd() { return PTCR_WIDE_SSE2 != 0; }
 
 WideBvhStats WideBvh::stats() const {
     WideBvhStats s;
-    s.nodes = nodes_.size();
-    s.packets = packets_.size();
-    for (const TriPacket& p : packets_)
-        for (uint32_t l = 0; l < 4; ++l) s.lanes_used += p.prim[l] != kNoPrim ? 1 : 0;
-    s.bytes = nodes_.size() * sizeof(WideNode) + packets_.size() * sizeof(TriPacket);
-    if (nodes_.empty()) return s;
+    const WideNode* nodes = view(nodes_, &s.nodes);
+    const TriPacket* packets = view(packets_, &s.packets);
+    for (size_t i = 0; i < s.packets; ++i)
+        for (uint32_t l = 0; l < 4; ++l) s.lanes_used += packets[i].prim[l] != kNoPrim ? 1 : 0;
+    s.bytes = s.nodes * sizeof(WideNode) + s.packets * sizeof(TriPacket);
+    if (s.nodes == 0) return s;
     Aabb root;
-    const WideNode& r = nodes_[0];
+    const WideNode& r = nodes[0];
     for (int k = 0; k < 4; ++k)
         if (r.child[k] != WideNode::kEmpty)
             root.grow(Aabb{Vec3(r.lo[0][k], r.lo[1][k], r.lo[2][k]), Vec3(r.hi[0][k], r.hi[1][k], r.hi[2][k])});
     double ra = root.area() > 0.0f ? double(root.area()) : 1.0;
     double cost = 1.0;  // the root node
-    for (const WideNode& n : nodes_)
+    for (size_t i = 0; i < s.nodes; ++i)
         for (int k = 0; k < 4; ++k) {
+            const WideNode& n = nodes[i];
             if (n.child[k] == WideNode::kEmpty) continue;
             double a = Aabb{Vec3(n.lo[0][k], n.lo[1][k], n.lo[2][k]), Vec3(n.hi[0][k], n.hi[1][k], n.hi[2][k])}.area();
             a /= ra;
@@ -455,22 +507,24 @@ WideBvhStats WideBvh::stats() const {
 
 bool WideBvh::intersect(const Ray& ray, float t_max, WideHit* hit, OtherPrimTest other, bool scalar) const {
     if (nodes_.empty()) return false;
+    size_t n, np;
 #if PTCR_WIDE_SSE2
-    if (!scalar) return traverse<SimdKernel, false>(nodes_, packets_, ray, t_max, hit, other);
+    if (!scalar) return traverse<SimdKernel, false>(view(nodes_, &n), view(packets_, &np), ray, t_max, hit, other);
 #else
     (void)scalar;
 #endif
-    return traverse<ScalarKernel, false>(nodes_, packets_, ray, t_max, hit, other);
+    return traverse<ScalarKernel, false>(view(nodes_, &n), view(packets_, &np), ray, t_max, hit, other);
 }
 
 bool WideBvh::occluded(const Ray& ray, float t_max, OtherPrimTest other, bool scalar) const {
     if (nodes_.empty()) return false;
+    size_t n, np;
 #if PTCR_WIDE_SSE2
-    if (!scalar) return traverse<SimdKernel, true>(nodes_, packets_, ray, t_max, nullptr, other);
+    if (!scalar) return traverse<SimdKernel, true>(view(nodes_, &n), view(packets_, &np), ray, t_max, nullptr, other);
 #else
     (void)scalar;
 #endif
-    return traverse<ScalarKernel, true>(nodes_, packets_, ray, t_max, nullptr, other);
+    return traverse<ScalarKernel, true>(view(nodes_, &n), view(packets_, &np), ray, t_max, nullptr, other);
 }
 
 }  // namespace ptcr

@@ -36,6 +36,10 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
     cmd->add_flag("--sweep", opt.sweep, "Also run the BVH-vs-brute-force sweep (16..16384 triangles)");
     cmd->add_option("--backend", opt.backends, "Only these backends (simd, scalar, binary, brute, embree)");
     cmd->add_option("--kind", opt.kinds, "Only these ray sets (primary, diffuse, shadow)");
+    cmd->add_option("--sah-bins", opt.sah_bins, "Builder quality knob: SAH bins (default 16)")->check(CLI::Range(2, 64));
+    cmd->add_option("--sah-traversal-cost", opt.sah_traversal_cost, "Builder knob: node cost relative to a primitive (default 1)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-leaf", opt.max_leaf, "Builder knob: largest leaf (default 8)")->check(CLI::Range(1, 64));
     cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
 }
@@ -180,7 +184,7 @@ float sphere_only(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
     return scalar_prim(s, prim, ray, t_max).t;
 }
 
-std::vector<Backend> make_backends(const RenderScene& s, const BenchOptions& opt, int threads,
+std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const BenchOptions& opt, int threads,
                                    EmbreeScene* embree) {
     (void)threads;
     std::vector<Backend> out;
@@ -197,7 +201,6 @@ std::vector<Backend> make_backends(const RenderScene& s, const BenchOptions& opt
         out.push_back(std::move(b));
     }
     OtherPrimTest other{&sphere_only, const_cast<RenderScene*>(&s)};
-    const WideBvh& w = s.wide_bvh();
     for (bool scalar : {false, true}) {
         Backend b;
         b.name = scalar ? "scalar" : "simd";
@@ -274,6 +277,9 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     for (size_t i = 0; i < s.sphere_count(); ++i) bounds.push_back(s.sphere(i).bounds());
     BvhBuildOptions bo;
     bo.threads = threads;
+    if (opt.sah_bins > 0) bo.bins = opt.sah_bins;
+    if (opt.sah_traversal_cost > 0.0) bo.traversal_cost = float(opt.sah_traversal_cost);
+    if (opt.max_leaf > 0) bo.max_leaf_size = opt.max_leaf;
     Bvh bin;
     auto t0 = Clock::now();
     bin.build(bounds, bo);
@@ -292,7 +298,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (!cd) { std::printf("%s: %s\n", name.c_str(), cam_error.c_str()); return; }
     Camera cam(*cd, 960, 720);
     RaySets rs = make_rays(s, cam, static_cast<size_t>(opt.rays));
-    auto backends = make_backends(s, opt, threads, embree.get());
+    auto backends = make_backends(s, wide, opt, threads, embree.get());
     for (Backend& be : backends) {
         if (be.name == "simd" || be.name == "scalar") be.build_ms = wide_ms;
         if (be.name == "binary") be.build_ms = bin_ms;
@@ -407,7 +413,7 @@ void sweep(const BenchOptions& opt, nlohmann::json& records) {
             Vec3 tgt(2.0f * smp.get1d() - 1.0f, 2.0f * smp.get1d() - 1.0f, 0.0f);
             rays.push_back({{org, glm::normalize(tgt - org)}, kInfinity});
         }
-        auto bes = make_backends(*s, opt, 1, nullptr);
+        auto bes = make_backends(*s, s->wide_bvh(), opt, 1, nullptr);
         const size_t tris = s->triangle_count();
         double rate[3];
         const char* const pick[3] = {"simd", "binary", "brute"};

@@ -63,6 +63,8 @@ struct BenchOptions {
     bool no_embree = false;
     bool sweep = false, sweep_only = false;
     bool no_check = false;
+    int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
+    double sah_traversal_cost = 0.0;
     std::vector<std::string> backends, kinds;  ///< empty = all
 };
 void add_bench_command(CLI::App& app, BenchOptions& opt);
