@@ -32,24 +32,29 @@ def rec(scene, backend, kind, threads):
             return r
     return None
 nt = max([r["threads"] for r in records] + [1])
+# Single-thread figures per CPU-second (robust on a shared machine); all-thread ones per
+# wall-clock second (they show the scaling, and the load).
+def rate(r):
+    return r.get("mrays_per_cpu_s") or r["mrays_per_s"] if r["threads"] == 1 else r["mrays_per_s"]
 short = lambda s: os.path.basename(s).replace("builtin:", "")
 
 lines = []
 for sc in scenes:
     any_r = next(r for r in records if r["scene"] == sc)
     lines.append(f"**{short(sc)}** ({any_r['triangles']} triangles, {any_r.get('spheres', 0)} spheres)\n")
-    lines.append(f"| backend | build ms | bytes/prim | " + " | ".join(f"{k} 1T | {k} {nt}T" for k in kinds) + " | vs Embree (1T) |")
+    lines.append(f"| backend | build ms | bytes/prim | " + " | ".join(f"{k} 1T (per CPU-s) | {k} {nt}T (wall)" for k in kinds) +
+                 " | vs Embree (1T: primary / diffuse / shadow) |")
     lines.append("|" + "---|" * (3 + 2 * len(kinds) + 1))
     for be in order:
         row = [rec(sc, be, k, t) for k in kinds for t in (1, nt)]
         if not any(row):
             continue
         first = next(r for r in row if r)
-        cells = [f"{r['mrays_per_s']:.2f}" if r else "–" for r in row]
+        cells = [f"{rate(r):.2f}" if r else "–" for r in row]
         ratio = []
         for k in kinds:
             a, e = rec(sc, be, k, 1), rec(sc, "embree", k, 1)
-            ratio.append(f"{a['mrays_per_s'] / e['mrays_per_s']:.2f}" if a and e and be != "embree" else "–")
+            ratio.append(f"{rate(a) / rate(e):.2f}" if a and e and be != "embree" else "–")
         lines.append(f"| {be} | {first['build_ms']:.1f} | {first.get('bytes_per_prim', 0):.0f} | " + " | ".join(cells) +
                      " | " + " / ".join(ratio) + " |")
     lines.append("")
@@ -59,7 +64,7 @@ if sweep:
     lines.append("| triangles | wide SIMD | binary | brute | SIMD / brute |")
     lines.append("|---|---|---|---|---|")
     for tris in sorted({r["triangles"] for r in sweep}):
-        g = {r["backend"]: r["mrays_per_s"] for r in sweep if r["triangles"] == tris}
+        g = {r["backend"]: rate(r) for r in sweep if r["triangles"] == tris}
         lines.append(f"| {tris} | {g.get('simd', 0):.2f} | {g.get('binary', 0):.2f} | {g.get('brute', 0):.3f} | "
                      f"{g.get('simd', 0) / max(g.get('brute', 1e-9), 1e-9):.0f}× |")
     lines.append("")
@@ -71,10 +76,10 @@ groups = [(sc, k) for sc in scenes for k in kinds]
 bes = [b for b in order if b != "brute" and any(r["backend"] == b for r in records)]
 gw, bw, h, top, left = 26 + 18 * len(bes), 18, 260, 30, 50
 width = left + gw * len(groups) + 160
-vmax = max([r["mrays_per_s"] for r in records if r["threads"] == 1 and r["backend"] in bes and r["scene"] != "sweep"] + [1])
+vmax = max([rate(r) for r in records if r["threads"] == 1 and r["backend"] in bes and r["scene"] != "sweep"] + [1])
 svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{h + top + 70}" font-family="sans-serif" font-size="11">',
        f'<rect width="100%" height="100%" fill="white"/>',
-       f'<text x="{left}" y="18" font-size="13">Single-thread throughput (Mrays/s), same rays for every backend</text>']
+       f'<text x="{left}" y="18" font-size="13">Single-thread throughput (Mrays per CPU-second), same rays for every backend</text>']
 for i in range(6):
     v = vmax * i / 5
     y = top + h - h * i / 5
@@ -86,7 +91,7 @@ for gi, (sc, k) in enumerate(groups):
         r = rec(sc, be, k, 1)
         if not r:
             continue
-        bh = h * r["mrays_per_s"] / vmax
+        bh = h * rate(r) / vmax
         svg.append(f'<rect x="{x0 + bi * bw}" y="{top + h - bh:.1f}" width="{bw - 2}" height="{bh:.1f}" fill="{colors[be]}"/>')
     svg.append(f'<text x="{x0 + len(bes) * bw / 2:.0f}" y="{top + h + 14}" text-anchor="middle">{k}</text>')
     if k == kinds[1]:
