@@ -43,15 +43,16 @@ struct Collapser {
     const Vec3* verts;
     uint32_t ntri;
     std::vector<Range> ranges;
-    std::vector<WideNode>& nodes;
-    std::vector<TriPacket>& packets;
+    WideNode* nodes = nullptr;      // sized by count() beforehand, filled in place
+    TriPacket* packets = nullptr;
+    uint32_t n_nodes = 0, n_packets = 0;
 
     bool is_leaf(uint32_t i) const {
         return bin.nodes()[i].count > 0 || ranges[i].count <= kPacketPrims;
     }
 
     uint32_t make_packets(Range r) {
-        auto first = static_cast<uint32_t>(packets.size());
+        uint32_t first = n_packets;
         const auto& order = bin.prim_order();
         for (uint32_t k = 0; k < r.count; k += 4) {
             TriPacket p{};
@@ -69,7 +70,7 @@ struct Collapser {
                 Vec3 c = glm::cross(t[2] - t[0], t[1] - t[0]);
                 if (glm::dot(c, c) != 0.0f) p.tri_mask[lane] = ~0u;
             }
-            packets.push_back(p);
+            packets[n_packets++] = p;
         }
         return first;
     }
@@ -83,7 +84,7 @@ struct Collapser {
         if (is_leaf(bin_index)) {
             uint32_t first = make_packets(ranges[bin_index]);
             nodes[node].child[slot] = WideNode::kLeafBit | first;
-            nodes[node].packets[slot] = static_cast<uint32_t>(packets.size()) - first;
+            nodes[node].packets[slot] = n_packets - first;
         }
     }
 
@@ -99,8 +100,7 @@ struct Collapser {
     // (largest surface area first) until there are four. The leaf children's packets, and then
     // the inner children's nodes, are allocated next to each other: siblings share cache lines
     // and DRAM pages, and one prefetch covers them.
-    void collapse(uint32_t index, uint32_t i) {
-        uint32_t kids[4];
+    int select(uint32_t i, uint32_t kids[4]) const {
         int nk = 0;
         kids[nk++] = i + 1;
         kids[nk++] = bin.nodes()[i].offset;
@@ -118,7 +118,25 @@ struct Collapser {
             kids[best] = open + 1;
             kids[nk++] = bin.nodes()[open].offset;
         }
-        auto inner_first = static_cast<uint32_t>(nodes.size());
+        return nk;
+    }
+
+    // Nodes and packets the collapse of the binary inner node `i` makes.
+    void count(uint32_t i, size_t& nn, size_t& np) const {
+        ++nn;
+        uint32_t kids[4];
+        int nk = select(i, kids);
+        for (int k = 0; k < nk; ++k) {
+            if (is_leaf(kids[k])) np += (ranges[kids[k]].count + 3) / 4;
+            else count(kids[k], nn, np);
+        }
+    }
+
+    void collapse(uint32_t index, uint32_t i) {
+        uint32_t kids[4];
+        int nk = select(i, kids);
+        nodes[index] = empty_node();
+        uint32_t inner_first = n_nodes;
         uint32_t n_inner = 0;
         for (int k = 0; k < nk; ++k) {
             set_child(index, k, kids[k]);
@@ -127,7 +145,7 @@ struct Collapser {
                 nodes[index].packets[k] = 0;
             }
         }
-        nodes.resize(nodes.size() + n_inner, empty_node());
+        n_nodes += n_inner;
         for (int k = 0, j = 0; k < nk; ++k)
             if (!is_leaf(kids[k])) collapse(inner_first + uint32_t(j++), kids[k]);
     }
@@ -430,17 +448,16 @@ bool traverse(const WideNode* nodes, const TriPacket* packets, const Ray& ray,
 // The node and packet arrays start at a 64-byte boundary inside their vectors, so that a node
 // spans exactly two cache lines and a packet three (std::vector only aligns to 16 bytes, and
 // malloc's large blocks start 16 bytes into a page). One spare element makes room; the byte
-// offset is kept in its last bytes, so a copied vector still finds its data.
+// offset is kept in its last bytes, so a copied vector still finds its data. The arrays are
+// sized exactly by a counting pass and filled in place (no second copy, fewer page faults).
 template <class T>
-void realign(std::vector<T>& v) {
+T* allocate_aligned(std::vector<T>& v, size_t n) {
     static_assert(sizeof(T) >= 64 + sizeof(uint32_t));
-    const size_t n = v.size();
-    std::vector<T> out(n + 1);
-    auto* bytes = reinterpret_cast<unsigned char*>(out.data());
+    v.assign(n + 1, T{});
+    auto* bytes = reinterpret_cast<unsigned char*>(v.data());
     auto off = static_cast<uint32_t>((64 - reinterpret_cast<uintptr_t>(bytes) % 64) % 64);
-    if (n) std::memmove(bytes + off, v.data(), n * sizeof(T));
     std::memcpy(bytes + (n + 1) * sizeof(T) - sizeof(uint32_t), &off, sizeof(uint32_t));
-    v.swap(out);
+    return reinterpret_cast<T*>(bytes + off);
 }
 
 template <class T>
@@ -462,18 +479,23 @@ void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri) {
     if (binary.empty()) return;
     std::vector<Range> ranges(binary.nodes().size());
     subtree_range(binary.nodes(), 0, ranges);
-    Collapser c{binary, tri_verts, ntri, std::move(ranges), nodes_, packets_};
-    nodes_.reserve(binary.nodes().size() / 2 + 1);
-    packets_.reserve(binary.prim_order().size() / 2 + 1);
+    Collapser c{binary, tri_verts, ntri, std::move(ranges)};
+    size_t nn = 0, np = 0;
     if (c.is_leaf(0)) {
-        nodes_.push_back(Collapser::empty_node());
+        nn = 1;
+        np = (c.ranges[0].count + 3) / 4;
+    } else {
+        c.count(0, nn, np);
+    }
+    c.nodes = allocate_aligned(nodes_, nn);
+    c.packets = allocate_aligned(packets_, np);
+    c.n_nodes = 1;
+    if (c.is_leaf(0)) {
+        c.nodes[0] = Collapser::empty_node();
         c.set_child(0, 0, 0);
     } else {
-        nodes_.push_back(Collapser::empty_node());
         c.collapse(0, 0);
     }
-    realign(nodes_);
-    realign(packets_);
 }
 
 bool WideBvh::has_simd() { return PTCR_WIDE_SSE2 != 0; }
