@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
@@ -64,5 +65,19 @@ struct ViewOptions {
 };
 void add_view_command(CLI::App& app, ViewOptions& opt);
 int run_view(const ViewOptions& opt);
+struct BenchOptions {
+    std::vector<std::string> scenes;
+    std::string json;
+    int threads = 0;  ///< 0 = hardware threads
+    int rays = 200000;
+    bool no_embree = false;
+    bool sweep = false, sweep_only = false;
+    bool no_check = false;
+    int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
+    double sah_traversal_cost = 0.0;
+    std::vector<std::string> backends, kinds;  ///< empty = all
+};
+void add_bench_command(CLI::App& app, BenchOptions& opt);
+int run_bench(const BenchOptions& opt);
 
 }  // namespace ptcr::cli
