@@ -3,9 +3,12 @@ add_executable(ptcr
   ptcr/cli_common.cpp
   ptcr/cmd_render.cpp
   ptcr/cmd_info.cpp
+  ptcr/cmd_converge.cpp
+  ptcr/converge_report.cpp
+  ptcr/plot.cpp
   ptcr/render_lights.cpp
   ptcr/progress.cpp
 )
-target_link_libraries(ptcr PRIVATE ptcr_renderer CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
+target_link_libraries(ptcr PRIVATE ptcr_renderer PkgConfig::STB CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
 target_compile_definitions(ptcr PRIVATE PTCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(ptcr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

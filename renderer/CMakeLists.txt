@@ -1,10 +1,13 @@
 add_library(ptcr_renderer STATIC
+  adaptive.cpp
   aov.cpp
   bsdf_tables.cpp
   bvh.cpp
   camera.cpp
+  denoise.cpp
   distribution2d.cpp
   environment.cpp
+  error_metrics.cpp
   film.cpp
   image_io.cpp
   integrator.cpp

@@ -33,10 +33,14 @@ void Film::snapshot(FilmSnapshot& out) const {
     const size_t n = pixels_.size();
     out.rgb.resize(3 * n);
     out.variance.resize(n);
+    out.counts.resize(n);
     uint64_t min_spp = n ? std::numeric_limits<uint64_t>::max() : 0;
+    double total = 0;
     for (size_t i = 0; i < n; ++i) {
         const FilmPixel& p = pixels_[i];
         min_spp = std::min(min_spp, p.count);
+        total += static_cast<double>(p.count);
+        out.counts[i] = static_cast<uint32_t>(std::min<uint64_t>(p.count, 0xffffffffu));
         if (p.count == 0) {
             out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0.0f;
             out.variance[i] = 0.0f;
@@ -49,6 +53,7 @@ void Film::snapshot(FilmSnapshot& out) const {
         out.variance[i] = static_cast<float>(lum_var);
     }
     out.min_spp = min_spp;
+    out.mean_spp = n ? total / static_cast<double>(n) : 0.0;
 }
 
 }  // namespace ptcr

@@ -22,6 +22,8 @@ struct FilmSnapshot {
     std::vector<float> rgb;       ///< mean radiance, 3 floats per pixel, top row first
     std::vector<float> variance;  ///< variance of the mean (luminance), 1 float per pixel
     uint64_t min_spp = 0;         ///< the smallest per-pixel sample count
+    double mean_spp = 0.0;        ///< the mean per-pixel sample count (adaptive sampling varies it)
+    std::vector<uint32_t> counts; ///< samples per pixel
     uint64_t passes = 0;
     Vec3 pixel(int x, int y) const {
         size_t i = 3 * (static_cast<size_t>(y) * width + x);

@@ -73,15 +73,16 @@ Vec3 shadow_transmittance_media(const RenderScene& scene, Ray ray, MediumStack s
 // shadow segment is attenuated by the medium's transmittance.
 Vec3 medium_direct(const RenderScene& scene, const SurfacePoint& ref, const Vec3& dir,
                    const HomogeneousMedium& med, const MediumStack& stack, float u_choose,
-                   Vec2 u_light, TraceCounters& counters) {
+                   Vec2 u_light, LightStrategy strategy, TraceCounters& counters) {
     auto ls = sample_light(scene, ref, u_choose, u_light);
     if (!ls || ls->le == Vec3(0.0f)) return Vec3(0.0f);
     const float ph = hg_phase(med.g, glm::dot(dir, ls->wi));
     if (!(ph > 0.0f)) return Vec3(0.0f);
+    const float w = light_sample_weight(strategy, ls->pdf, ph, ls->delta);
+    if (!(w > 0.0f)) return Vec3(0.0f);
     ++counters.rays;
     const Vec3 tr = shadow_transmittance_media(scene, spawn_ray_to(ref, ls->point), stack);
     if (!(max_component(tr) > 0.0f)) return Vec3(0.0f);
-    const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, ph);
     return ls->le * tr * (ph * w / ls->pdf);
 }
 }  // namespace
@@ -109,6 +110,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
     const bool have_lights = !scene_.light_sampler().empty();
     int depth = 0;  // scattering events so far: surface bounces and scatterings in media
     int pass_through = 0;
+    const LightStrategy strategy = settings_.light_strategy;
 
     // Russian roulette once the path has some depth (on throughput without the eta scale,
     // so paths inside glass are not killed for carrying compressed radiance). False: stop.
@@ -146,7 +148,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                     ref.p = ray.o + dir * ms.t;
                     float u_choose = sampler.get1d();
                     Vec2 u_light = sampler.get2d();
-                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, counters);
+                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, strategy, counters);
                     sampler.get1d();  // the lobe choice of a surface vertex: unused here
                     // Phase sampling is exact, so the weight phase / pdf is 1.
                     const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
@@ -174,7 +176,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
 
         if (!si) {
             // Escaped: background, environment and sun (MIS-weighted against light sampling).
-            L += beta * escaped_radiance(scene_, ray.d, prev_pdf, depth > 0 && !specular_bounce);
+            L += beta * escaped_radiance(scene_, ray.d, prev_pdf, depth > 0 && !specular_bounce, strategy);
             break;
         }
         const Vec3 wo = -glm::normalize(ray.d);
@@ -206,7 +208,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                 L += beta * le;
             } else if (le != Vec3(0.0f)) {
                 float pl = light_pdf(scene_, static_cast<uint32_t>(si->info->light), prev_p, si->sp.p, si->sp.ng);
-                L += beta * le * power_heuristic(prev_pdf, pl);
+                L += beta * le * bsdf_hit_weight(strategy, prev_pdf, pl);
             }
         }
         if (depth >= settings_.max_bounces) break;
@@ -220,7 +222,9 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             auto ls = sample_light(scene_, si->sp, u_choose, u_light);
             if (ls && ls->le != Vec3(0.0f)) {
                 Vec3 f = bsdf.eval(wo, ls->wi);
-                if (f != Vec3(0.0f)) {
+                // BSDF sampling alone finds every non-delta light: no shadow ray for it.
+                const bool traced = strategy != LightStrategy::BsdfOnly || ls->delta;
+                if (f != Vec3(0.0f) && traced) {
                     ++counters.rays;
                     const Ray shadow = spawn_ray_to(si->sp, ls->point);
                     if constexpr (kMedia) {
@@ -231,14 +235,13 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                             side_media.cross(si->info->material, mat.interior_medium, side < 0.0f);
                         const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
                         if (max_component(tr) > 0.0f) {
-                            float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, bsdf.pdf(wo, ls->wi));
+                            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
                             L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf);
                         }
                     } else {
                         float tr = shadow_transmittance(scene_, shadow, 1.0f);
                         if (tr > 0.0f) {
-                            float pb = bsdf.pdf(wo, ls->wi);
-                            float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, pb);
+                            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
                             L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
                         }
                     }

@@ -5,6 +5,7 @@
 
 #include "engine/math.h"
 #include "engine/scene_desc.h"
+#include "renderer/light_strategy.h"
 #include "renderer/ray.h"
 #include "renderer/sampler.h"
 
@@ -30,6 +31,8 @@ struct IntegratorSettings {
     /// (0: emitters seen directly; 1: direct lighting; ...).
     int max_bounces = 16;
     SamplerKind sampler = SamplerKind::Independent;
+    /// How direct light is found (renderer/light_strategy.h); all strategies are unbiased.
+    LightStrategy light_strategy = LightStrategy::Mis;
     DebugView debug_view = DebugView::Beauty;
     int debug_bounce = 1;
 };

@@ -190,7 +190,8 @@ float infinite_light_pdf(const RenderScene& scene, const Vec3& w) {
     return pdf;
 }
 
-Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis) {
+Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis,
+                      LightStrategy strategy) {
     const SceneLighting& lt = scene.lighting();
     Vec3 L = lt.background;
     if (!lt.env && !lt.sun) return L;
@@ -202,13 +203,13 @@ Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, b
         float pdf = 0.0f;
         Vec3 le = lt.env->eval_pdf(w, &pdf);
         if (mis && lt.env_light >= 0 && le != Vec3(0.0f))
-            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.env_light)) * pdf);
+            le *= bsdf_hit_weight(strategy, bsdf_pdf, ls.pmf(size_t(lt.env_light)) * pdf);
         L += le;
     }
     if (lt.sun && !lt.sun->delta()) {
         Vec3 le = lt.sun->eval(w);
         if (mis && lt.sun_light >= 0 && le != Vec3(0.0f))
-            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w));
+            le *= bsdf_hit_weight(strategy, bsdf_pdf, ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w));
         L += le;
     }
     return L;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/math.h"
+#include "renderer/light_strategy.h"
 #include "renderer/ray.h"
 #include "renderer/sampling.h"
 
@@ -77,7 +78,9 @@ float infinite_light_pdf(const RenderScene& scene, const Vec3& w);
 /// Radiance arriving along a ray that escapes the scene in direction `d`: the constant
 /// background, the environment and the sun. With `mis`, the environment and the sun are
 /// weighted against light sampling for a direction drawn from a BSDF with solid-angle density
-/// `bsdf_pdf` (power heuristic); without it (camera rays, specular bounces) they count fully.
-Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis);
+/// `bsdf_pdf` (power heuristic, or as `strategy` says); without it (camera rays, specular
+/// bounces) they count fully.
+Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, bool mis,
+                      LightStrategy strategy = LightStrategy::Mis);
 
 }  // namespace ptcr

@@ -1,6 +1,7 @@
 #include "renderer/render_session.h"
 
 #include "renderer/aov.h"
+#include "renderer/error_metrics.h"
 
 #include <omp.h>
 
@@ -89,7 +90,17 @@ void RenderSession::render_loop() {
             n = std::max<uint64_t>(1, std::min<uint64_t>(n, static_cast<uint64_t>(std::max(1.0, fit))));
         }
         auto t0 = clock::now();
-        render_pass(done, done + n);
+        const uint64_t warm_up = std::max<uint64_t>(2, settings_.adaptive.uniform_spp);
+        if (settings_.adaptive.enabled && done >= warm_up) {
+            // Adaptive: the pass's samples go by the published state (means and variances).
+            FilmSnapshot snap = snapshot();
+            std::vector<uint32_t> extra = adaptive_allocation(snap, n, settings_.adaptive, passes_.load());
+            render_pass(0, 0, &extra);
+        } else {
+            // Uniform passes end exactly at the adaptive warm-up count.
+            if (settings_.adaptive.enabled) n = std::min<uint64_t>(n, warm_up - done);
+            render_pass(done, done + n);
+        }
         if (cancel_.load()) break;  // a partial pass is not published as complete
         double dt = std::chrono::duration<double>(clock::now() - t0).count();
         seconds_per_spp = dt / static_cast<double>(n);
@@ -98,13 +109,17 @@ void RenderSession::render_loop() {
         spp_done_ = done;
         ++passes_;
         pass_spp = std::min<uint64_t>(2 * pass_spp, settings_.max_pass_spp);
+        if (settings_.noise_target > 0.0) {
+            FilmSnapshot snap = snapshot();
+            if (snap.min_spp >= 4 && estimate_noise(snap).rel_noise <= settings_.noise_target) break;
+        }
     }
     finished_ = !cancel_.load();
     seconds_ = std::chrono::duration<double>(clock::now() - t_start_).count();
     running_ = false;
 }
 
-void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
+void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end, const std::vector<uint32_t>* extra) {
     const int w = settings_.width, h = settings_.height, ts = settings_.tile_size;
     const int tiles_x = (w + ts - 1) / ts, tiles_y = (h + ts - 1) / ts;
     const int n_tiles = tiles_x * tiles_y;
@@ -126,7 +141,12 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
             if (cancel_.load(std::memory_order_relaxed)) break;
             for (int x = x0; x < x1; ++x) {
                 const uint64_t pixel_index = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
-                for (uint64_t s = spp_begin; s < spp_end; ++s) {
+                uint64_t s_begin = spp_begin, s_end = spp_end;
+                if (extra) {  // adaptive: continue this pixel's own sample sequence
+                    s_begin = film_.pixel(x, y).count;
+                    s_end = s_begin + (*extra)[pixel_index];
+                }
+                for (uint64_t s = s_begin; s < s_end; ++s) {
                     sampler.start(pixel_index, s, 0);
                     Vec2 u_pix = sampler.get2d();
                     Vec2 u_lens = sampler.get2d();
@@ -145,7 +165,7 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end) {
                     }
                     film_.add_sample(x, y, L);
                 }
-                samples_total += spp_end - spp_begin;
+                samples_total += s_end - s_begin;
             }
         }
         // Progress is visible per tile, not only per pass.

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "renderer/adaptive.h"
 #include "renderer/camera.h"
 #include "renderer/film.h"
 #include "renderer/integrator.h"
@@ -26,6 +27,10 @@ struct RenderSettings {
     int tile_size = 16;
     uint32_t max_pass_spp = 64; ///< passes double in size up to this
     IntegratorSettings integrator;
+    AdaptiveSettings adaptive;  ///< adaptive sampling (renderer/adaptive.h); off by default
+    /// Stop at a pass boundary once the estimated relative noise (estimate_noise().rel_noise,
+    /// renderer/error_metrics.h) is at most this; 0 = off. Needs 4 samples per pixel first.
+    double noise_target = 0.0;
 };
 
 /// An invalid (NaN or infinite) sample, kept so that it can be replayed.
@@ -69,7 +74,9 @@ public:
 
 private:
     void render_loop();
-    void render_pass(uint64_t spp_begin, uint64_t spp_end);
+    /// Renders samples [spp_begin, spp_end) of every pixel, or with `extra` (adaptive
+    /// sampling), extra[pixel] samples after the pixel's current count.
+    void render_pass(uint64_t spp_begin, uint64_t spp_end, const std::vector<uint32_t>* extra = nullptr);
     void publish(uint64_t passes);
 
     std::shared_ptr<const RenderScene> scene_;

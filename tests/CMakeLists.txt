@@ -33,6 +33,11 @@ target_link_libraries(ptcr_lights_tests PRIVATE ptcr_renderer Catch2::Catch2 Pkg
 target_compile_definitions(ptcr_lights_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ptcr_lights_tests PROPERTIES LABELS "unit")
 
+# Accuracy against time: light strategies, noise estimate, denoiser, adaptive sampling.
+add_executable(ptcr_accuracy_tests main.cpp test_accuracy.cpp)
+target_link_libraries(ptcr_accuracy_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)
+catch_discover_tests(ptcr_accuracy_tests PROPERTIES LABELS "unit")
+
 # Command-line contract: exit codes and messages of the real binary.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(ptcr_bin $<TARGET_FILE:ptcr>)
@@ -77,6 +82,9 @@ ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
+# ptcr converge on a tiny image, --denoise and --noise-target (docs/accuracy-vs-time.md).
+add_test(NAME cli.accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/accuracy.sh ${ptcr_bin})
+set_tests_properties(cli.accuracy PROPERTIES LABELS "cli")
 
 add_executable(ptcr_slow_tests slow/test_slow.cpp)
 target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)

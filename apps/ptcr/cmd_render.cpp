@@ -11,6 +11,8 @@
 #include "commands.h"
 #include "progress.h"
 #include "renderer/aov.h"
+#include "renderer/denoise.h"
+#include "renderer/error_metrics.h"
 #include "renderer/image_io.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
@@ -74,8 +76,30 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
     cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default)");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
+    cmd->add_flag("--denoise", o.denoise, "Denoise (à-trous wavelet guided by albedo, normal, depth); "
+                  "the raw image also goes to OUTPUT.raw.exr");
+    cmd->add_option("--denoise-iterations", o.denoise_iterations, "À-trous levels (default 5)")->check(CLI::Range(1, 10));
+    cmd->add_option("--noise-target", o.noise_target,
+                    "Stop once the estimated relative noise is at most this (e.g. 0.01 for 1%), or at --time/--spp")
+        ->check(CLI::Range(1e-6, 10.0));
+    cmd->add_flag("--adaptive", o.adaptive, "Adaptive sampling: more samples where the relative variance is high");
     add_light_options(cmd, o);
 }
+
+namespace {
+// --denoise: the raw image goes to OUTPUT.raw.exr, the denoised one replaces it.
+std::optional<std::string> denoise_output(const RenderScene& scene, const Camera& camera, const FilmSnapshot& snap,
+                                          const RenderOptions& o, const std::string& output, ImageRgbF& img) {
+    std::filesystem::path raw(output);
+    raw.replace_extension(".raw.exr");
+    if (auto err = write_image(raw.string(), img)) return raw.string() + ": " + *err;
+    AovImages aov = render_aovs(scene, camera, kAovSpp, o.seed, o.threads);
+    DenoiseSettings ds;
+    ds.iterations = o.denoise_iterations;
+    img.rgb = denoise(snap, aov, ds);
+    return std::nullopt;
+}
+}  // namespace
 
 int run_render(const RenderOptions& o) {
     auto usage = [](const std::string& m) {
@@ -156,6 +180,10 @@ int run_render(const RenderOptions& o) {
     rs.integrator.sampler = o.sampler.empty() ? desc->settings.sampler
                             : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
 
+    rs.noise_target = o.noise_target;
+    rs.adaptive.enabled = o.adaptive;
+    if (o.noise_target > 0.0 && o.spp <= 0) rs.spp = 0;  // the noise target (or --time) stops it
+
     Camera camera(*cam, w, h);
     RenderSession session(scene, camera, rs);
     const bool show_progress = !o.quiet && stderr_is_terminal();
@@ -176,7 +204,7 @@ int run_render(const RenderOptions& o) {
 
     RenderProgress p = session.progress();
     FilmSnapshot snap = session.snapshot();
-    ImageRgbF img{snap.width, snap.height, std::move(snap.rgb)};
+    ImageRgbF img{snap.width, snap.height, snap.rgb};
     DisplaySettings display;
     display.exposure_ev = static_cast<float>(o.exposure);
     display.tonemap = *tonemap;
@@ -184,6 +212,11 @@ int run_render(const RenderOptions& o) {
         std::fprintf(stderr, "error: %s: no samples were rendered\n", o.scene.c_str());
         return kExitFailure;
     }
+    if (o.denoise)
+        if (auto err = denoise_output(*scene, camera, snap, o, output, img)) {
+            std::fprintf(stderr, "error: %s\n", err->c_str());
+            return kExitFailure;
+        }
     if (auto err = write_image(output, img, display)) {
         std::fprintf(stderr, "error: %s: %s\n", output.c_str(), err->c_str());
         return kExitFailure;
@@ -206,6 +239,9 @@ int run_render(const RenderOptions& o) {
         j["height"] = h;
         j["spp"] = snap.min_spp;
         j["passes"] = p.passes;
+        j["mean_spp"] = snap.mean_spp;
+        j["estimated_rel_noise"] = estimate_noise(snap).rel_noise;
+        j["denoised"] = o.denoise;
         j["seconds"] = p.seconds;
         j["bake_seconds"] = bake_seconds;
         j["bvh_build_seconds"] = scene->bvh_build_seconds();
@@ -244,6 +280,7 @@ int run_render(const RenderOptions& o) {
     if (!o.quiet) {
         std::printf("wrote %s  (%dx%d, %llu spp, %.2f s, %.2f Mrays/s", output.c_str(), w, h,
                     static_cast<unsigned long long>(snap.min_spp), p.seconds, mrays);
+        if (o.noise_target > 0.0) std::printf(", noise %.3g%%", 100.0 * estimate_noise(snap).rel_noise);
         if (p.invalid_samples) std::printf(", %llu INVALID samples", static_cast<unsigned long long>(p.invalid_samples));
         std::printf(")\n");
     }

@@ -30,6 +30,10 @@ struct RenderOptions {
     double exposure = 0.0;
     std::string tonemap;  ///< empty: neutral, or none for debug views
     bool no_bvh = false;
+    bool denoise = false;        ///< --denoise: write the denoised image, the raw one as OUTPUT.raw.exr
+    int denoise_iterations = 5;  ///< --denoise-iterations
+    double noise_target = 0.0;   ///< --noise-target: stop once the estimated relative noise is this
+    bool adaptive = false;       ///< --adaptive: adaptive sampling
     // Lighting (render_lights.cpp).
     std::string env;
     std::optional<double> env_intensity, env_rotation, sun_elevation, sun_azimuth, turbidity;
@@ -53,5 +57,18 @@ void add_info_command(CLI::App& app, InfoOptions& opt);
 int run_info(const InfoOptions& opt);
 
 int run_scenes();
+
+struct ConvergeOptions {
+    std::string scene, out, reference, configs;
+    long long reference_spp = 0;  ///< 0: not given (4096)
+    double budget = 10.0;         ///< seconds per configuration
+    int width = 128, height = 0;
+    int threads = 0;
+    unsigned long long seed = 0;
+    bool cpu_time = false;  ///< --cpu-time: measure process CPU time (fairer on a shared machine)
+    bool quiet = false;
+};
+void add_converge_command(CLI::App& app, ConvergeOptions& opt);
+int run_converge(const ConvergeOptions& opt);
 
 }  // namespace ptcr::cli

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
     add_render_command(app, render_opt);
     InfoOptions info_opt;
     add_info_command(app, info_opt);
+    ConvergeOptions converge_opt;
+    add_converge_command(app, converge_opt);
     CLI::App* scenes = app.add_subcommand("scenes", "List the built-in scenes, one per line");
 
     try {
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("render")) return run_render(render_opt);
         if (app.got_subcommand("info")) return run_info(info_opt);
+        if (app.got_subcommand("converge")) return run_converge(converge_opt);
         if (scenes->parsed()) return run_scenes();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
