@@ -117,14 +117,30 @@ std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& aovs, cons
     static constexpr float kH[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
     std::vector<float> next(3 * n), next_var(n);
     const float sig_c = std::max(1e-3f, s.sigma_color), sig_z = std::max(1e-3f, s.sigma_depth);
+    std::vector<float> sdev(n);
     for (int it = 0; it < std::clamp(s.iterations, 0, 12); ++it) {
         const int step = 1 << it;
+        // The noise level of each pixel: its variance prefiltered over 3x3 (as in SVGF), so a
+        // pixel whose few samples happened to agree still has one.
+#pragma omp parallel for schedule(static)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                float sum = 0, ws = 0;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int xx = x + dx, yy = y + dy;
+                        if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+                        const float k = (dx ? 0.5f : 1.0f) * (dy ? 0.5f : 1.0f);
+                        sum += k * var[size_t(yy) * w + xx];
+                        ws += k;
+                    }
+                sdev[size_t(y) * w + x] = std::sqrt(sum / ws);
+            }
 #pragma omp parallel for schedule(static)
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 const size_t p = size_t(y) * w + x;
                 const float lp = luminance(&cur[3 * p]);
-                const float sd = sig_c * std::sqrt(var[p]) + 1e-4f;
                 float sum[3] = {0, 0, 0}, wsum = 0, vsum = 0;
                 for (int j = -2; j <= 2; ++j) {
                     const int yy = y + j * step;
@@ -135,6 +151,9 @@ std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& aovs, cons
                         const size_t q = size_t(yy) * w + xx;
                         float wgt = kH[i + 2] * kH[j + 2];
                         if (q != p) {
+                            // Against the smaller of the two noise levels: a noisy pixel next
+                            // to a clean bright one (an emitter's edge) does not take its light.
+                            const float sd = sig_c * std::min(sdev[p], sdev[q]) + 1e-4f;
                             wgt *= std::exp(-std::fabs(luminance(&cur[3 * q]) - lp) / sd);
                             if (g.have) {
                                 if (g.hit[p] != g.hit[q]) continue;

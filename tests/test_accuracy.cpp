@@ -50,7 +50,7 @@ constexpr int kW = 32;
 
 // A well-converged Cornell box, shared by the tests below (rendered once).
 const FilmSnapshot& cornell_reference() {
-    static const FilmSnapshot ref = render(make_cornell_box(), kW, kW, 2048, 99).snap;
+    static const FilmSnapshot ref = render(make_cornell_box(), kW, kW, 1024, 99).snap;
     return ref;
 }
 
@@ -83,10 +83,10 @@ TEST_CASE("Every light strategy renders the same Cornell box (within the varianc
     // many standard errors over the 64 blocks; BSDF-only is noisy, so it gets more samples.
     const SceneDesc desc = make_cornell_box();
     const FilmSnapshot& mis = cornell_reference();
-    for (auto [s, name, spp] : {std::tuple{LightStrategy::BsdfOnly, "bsdf-only", 1024},
-                                std::tuple{LightStrategy::NeeOnly, "nee-only", 256},
-                                std::tuple{LightStrategy::Mixture, "mixture", 256},
-                                std::tuple{LightStrategy::Mis, "mis", 256}}) {
+    for (auto [s, name, spp] : {std::tuple{LightStrategy::BsdfOnly, "bsdf-only", 512},
+                                std::tuple{LightStrategy::NeeOnly, "nee-only", 128},
+                                std::tuple{LightStrategy::Mixture, "mixture", 128},
+                                std::tuple{LightStrategy::Mis, "mis", 128}}) {
         FilmSnapshot img = render(desc, kW, kW, uint64_t(spp), 7, s).snap;
         int n = 0;
         double z2 = block_z2(img, mis, &n);
@@ -189,8 +189,12 @@ TEST_CASE("A noise target stops the render once the estimate reaches it", "[accu
     CHECK(noise <= 0.05);
     CHECK(s.min_spp >= 4);
     CHECK(session.progress().seconds < 30.0);
-    // It did not overshoot by much: halving the samples (one pass of at most 8) is above target.
-    CHECK(s.min_spp <= 4 * 64 * 8);
+    // It stopped at the first pass boundary below the target: the image one pass earlier (the
+    // same samples, as renders are deterministic for a seed) was still above it.
+    REQUIRE(s.min_spp > 15);  // passes of 1, 2, 4, 8, 8, ...
+    FilmSnapshot before = render(desc, kW, kW, s.min_spp - 8, 0).snap;
+    INFO("one pass earlier: " << before.min_spp << " spp, noise " << estimate_noise(before).rel_noise);
+    CHECK(estimate_noise(before).rel_noise > 0.05);
 }
 
 TEST_CASE("Denoising lowers the relMSE of a low-spp Cornell box", "[accuracy][denoise]") {

@@ -65,6 +65,7 @@ const std::vector<ConvergeConfig>& converge_configs() {
         for (int b : {1, 2, 4, 8})
             add("bounces-" + std::to_string(b), "bounces", [b](ConvergeConfig& c) { c.max_bounces = b; });
         add("denoise", "denoise", [](ConvergeConfig& c) { c.denoise = true; });
+        add("denoise-median", "denoise", [](ConvergeConfig& c) { c.denoise = true, c.median = 1.0f; });
         add("adaptive", "adaptive", [](ConvergeConfig& c) { c.adaptive = true; });
         return v;
     }();
@@ -107,7 +108,7 @@ void add_converge_command(CLI::App& app, ConvergeOptions& o) {
     cmd->add_option("--width", o.width, "Image width (default 128)")->check(CLI::Range(1, 4096));
     cmd->add_option("--height", o.height, "Image height (default: from the camera's aspect)")->check(CLI::Range(1, 4096));
     cmd->add_option("--configs", o.configs, "Comma-separated configurations (default all): mis, bsdf-only, "
-                    "nee-only, mixture, sobol, bounces-1, bounces-2, bounces-4, bounces-8, denoise, adaptive");
+                    "nee-only, mixture, sobol, bounces-1, bounces-2, bounces-4, bounces-8, denoise, denoise-median, adaptive");
     cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)")->check(CLI::Range(0, 4096));
     cmd->add_option("--seed", o.seed, "Random seed");
     cmd->add_flag("--cpu-time", o.cpu_time, "Plot and summarise CPU seconds (all threads) instead of wall "
@@ -230,7 +231,9 @@ int run_converge(const ConvergeOptions& o) {
             std::vector<float> img = snap.rgb;
             if (c.denoise) {
                 AovImages aov = render_aovs(*scene, su.camera, kAovSpp, o.seed, o.threads);
-                img = denoise(snap, aov, DenoiseSettings{});
+                DenoiseSettings ds;
+                ds.median = c.median;
+                img = denoise(snap, aov, ds);
             }
             p.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
             p.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;

@@ -79,6 +79,13 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_flag("--denoise", o.denoise, "Denoise (à-trous wavelet guided by albedo, normal, depth); "
                   "the raw image also goes to OUTPUT.raw.exr");
     cmd->add_option("--denoise-iterations", o.denoise_iterations, "À-trous levels (default 5)")->check(CLI::Range(1, 10));
+    cmd->add_option("--denoise-median", o.denoise_median,
+                    "With --denoise: blend of a 3x3 median applied first against fireflies (0-1, default 0)")
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--light-strategy", o.light_strategy,
+                    "Direct light: mis (default), bsdf (BSDF sampling only), nee (light sampling only), "
+                    "mixture (balance heuristic)")
+        ->check(CLI::IsMember({"mis", "bsdf", "nee", "mixture"}));
     cmd->add_option("--noise-target", o.noise_target,
                     "Stop once the estimated relative noise is at most this (e.g. 0.01 for 1%), or at --time/--spp")
         ->check(CLI::Range(1e-6, 10.0));
@@ -96,6 +103,7 @@ std::optional<std::string> denoise_output(const RenderScene& scene, const Camera
     AovImages aov = render_aovs(scene, camera, kAovSpp, o.seed, o.threads);
     DenoiseSettings ds;
     ds.iterations = o.denoise_iterations;
+    ds.median = static_cast<float>(o.denoise_median);
     img.rgb = denoise(snap, aov, ds);
     return std::nullopt;
 }
@@ -181,6 +189,10 @@ int run_render(const RenderOptions& o) {
                             : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
 
     rs.noise_target = o.noise_target;
+    rs.integrator.light_strategy = o.light_strategy == "bsdf"      ? LightStrategy::BsdfOnly
+                                   : o.light_strategy == "nee"     ? LightStrategy::NeeOnly
+                                   : o.light_strategy == "mixture" ? LightStrategy::Mixture
+                                                                   : LightStrategy::Mis;
     rs.adaptive.enabled = o.adaptive;
     if (o.noise_target > 0.0 && o.spp <= 0) rs.spp = 0;  // the noise target (or --time) stops it
 

@@ -32,6 +32,8 @@ struct RenderOptions {
     bool no_bvh = false;
     bool denoise = false;        ///< --denoise: write the denoised image, the raw one as OUTPUT.raw.exr
     int denoise_iterations = 5;  ///< --denoise-iterations
+    double denoise_median = 0.0; ///< --denoise-median: 3x3 median blend before the wavelet filter
+    std::string light_strategy;  ///< --light-strategy: mis, bsdf, nee, mixture
     double noise_target = 0.0;   ///< --noise-target: stop once the estimated relative noise is this
     bool adaptive = false;       ///< --adaptive: adaptive sampling
     // Lighting (render_lights.cpp).

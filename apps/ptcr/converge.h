@@ -17,6 +17,7 @@ struct ConvergeConfig {
     SamplerKind sampler = SamplerKind::Independent;
     int max_bounces = -1;  ///< -1: unlimited (Russian roulette only)
     bool denoise = false;
+    float median = 0.0f;  ///< with denoise: the 3x3 median blend applied first
     bool adaptive = false;
 };
 
