@@ -2,7 +2,8 @@
 # Regenerates docs/accuracy-vs-time.md and its plots (docs/images/accuracy/) with
 # `ptcr converge` on a few built-in scenes. Usage:
 #   scripts/accuracy-docs.sh [PTCR_BINARY] [BUDGET_CPU_SECONDS] [REFERENCE_SPP] [WIDTH]
-# The references are cached in build-accuracy-docs/ (delete it to re-render them).
+# The references are cached in build-accuracy-docs/ (delete it to re-render them). With
+# ACCURACY_DOCS_REUSE=1 the last measurements there are only reassembled into the page.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 ptcr="${1:-$root/build/bin/ptcr}"
@@ -22,12 +23,13 @@ mkdir -p "$work" "$out"
   echo "($(date -u +%Y-%m-%d)); timings depend on the machine, the ratios much less."
   echo
 } > "$doc.tmp"
+reuse="${ACCURACY_DOCS_REUSE:-0}"
 # The denoiser's picture: the same 4-spp render without and with --denoise.
-"$ptcr" render builtin:cornell --spp 4 --width 256 -q -o "$out/cornell-4spp.png"
-"$ptcr" render builtin:cornell --spp 4 --width 256 -q --denoise -o "$work/cornell-4spp-denoised.png"
+[ "$reuse" = 1 ] || "$ptcr" render builtin:cornell --spp 4 --width 256 -q -o "$out/cornell-4spp.png"
+[ "$reuse" = 1 ] || "$ptcr" render builtin:cornell --spp 4 --width 256 -q --denoise -o "$work/cornell-4spp-denoised.png"
 cp "$work/cornell-4spp-denoised.png" "$out/"
 for s in "${scenes[@]}"; do
-  "$ptcr" converge "builtin:$s" --out "$work/$s" --budget "$budget" --reference-spp "$ref_spp" --width "$width" --cpu-time -q
+  [ "$reuse" = 1 ] || "$ptcr" converge "builtin:$s" --out "$work/$s" --budget "$budget" --reference-spp "$ref_spp" --width "$width" --cpu-time -q
   mkdir -p "$out/$s"
   cp "$work/$s"/converge-*.png "$work/$s/converge.csv" "$out/$s/"
   # The scene's summary, one heading level down, with the plots' paths from docs/.

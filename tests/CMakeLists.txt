@@ -79,6 +79,12 @@ ptcr_cli_test(sky_render 0 "wrote .*sky.png" render builtin:furnace --sky --sun-
 ptcr_cli_test(bad_turbidity 2 "--turbidity must be" render builtin:furnace --turbidity 50)
 ptcr_cli_test(bad_sun_elevation 2 "--sun-elevation must be" render builtin:furnace --sun-elevation nan)
 ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr)
+# Accuracy options (docs/accuracy-vs-time.md).
+ptcr_cli_test(bad_light_strategy 2 "--light-strategy" render builtin:cornell --light-strategy foo)
+ptcr_cli_test(bad_noise_target 2 "--noise-target" render builtin:cornell --noise-target -1)
+ptcr_cli_test(converge_needs_out 2 "--out" converge builtin:cornell)
+ptcr_cli_test(converge_reference_exclusive 2 "exclusive" converge builtin:cornell --out x --reference r.exr --reference-spp 8)
+ptcr_cli_test(converge_missing_reference 1 "error: .*no-such-ref.exr" converge builtin:cornell -q --out ${CMAKE_CURRENT_BINARY_DIR}/conv --reference no-such-ref.exr)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
