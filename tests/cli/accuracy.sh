@@ -5,30 +5,31 @@ set -euo pipefail
 ptcr="$1"
 d="$(mktemp -d)"
 trap 'rm -rf "$d"' EXIT
-"$ptcr" converge builtin:cornell --out "$d/c" --budget 1.5 --reference-spp 128 --width 32 \
+"$ptcr" converge builtin:cornell --out "$d/c" --budget 2 --reference-spp 128 --width 40 --cpu-time \
   --configs mis,nee-only,bounces-1,denoise,adaptive -q
 for f in converge.csv converge.md converge-strategy.png converge-bounces.png converge-denoise.png converge-adaptive.png; do
   [ -s "$d/c/$f" ] || { echo "missing $f"; ls "$d/c"; exit 1; }
 done
-ls "$d/c"/reference-*-32x32-128spp-seed0.exr > /dev/null || { echo "no cached reference"; exit 1; }
+ls "$d/c"/reference-*-40x40-128spp-seed0.exr > /dev/null || { echo "no cached reference"; exit 1; }
 head -1 "$d/c/converge.csv" | grep -q "^config,group,spp,mean_spp,seconds,rmse,relmse,mrae,ssim" || { echo "bad header"; exit 1; }
-# Per configuration: spp doubles from 1, the last render took longer than the first, the
-# errors are finite and positive, SSIM in (0, 1].
+# Per configuration: spp doubles from 1, a render of 8 or more spp took longer than the 1-spp
+# one (single renders of a few milliseconds can swap places on a busy machine), the errors are
+# finite and positive, SSIM in (0, 1].
 awk -F, 'NR > 1 {
-  if ($1 != cfg) { if (cfg != "" && !(last > first)) { print cfg ": times do not grow"; bad = 1 }
+  if ($1 != cfg) { if (cfg != "" && lastspp >= 8 && !(last > first)) { print cfg ": times do not grow"; bad = 1 }
                    cfg = $1; want = 1; first = $5; rows[cfg] = 0 }
   if ($3 != want) { print cfg ": spp " $3 " where " want " expected"; bad = 1 }
-  want *= 2; last = $5; rows[cfg]++
+  want *= 2; last = $5; lastspp = $3; rows[cfg]++
   if (!($7 > 0) || !($9 > 0 && $9 <= 1)) { print "bad metrics: " $0; bad = 1 }
-} END { if (!(last > first)) { print cfg ": times do not grow"; bad = 1 }
+} END { if (lastspp >= 8 && !(last > first)) { print cfg ": times do not grow"; bad = 1 }
         n = 0; for (c in rows) { n++; if (rows[c] < 2) { print c ": fewer than 2 renders"; bad = 1 } }
         if (n != 5) { print "configurations: " n; bad = 1 }
-        exit bad }' "$d/c/converge.csv"
+        exit bad }' "$d/c/converge.csv" || { cat "$d/c/converge.csv"; exit 1; }
 grep -q "| nee-only |" "$d/c/converge.md" || { echo "summary lacks nee-only"; exit 1; }
 grep -q "to relMSE 1e-2" "$d/c/converge.md" || { echo "summary lacks the time to 1e-2"; exit 1; }
 head -c 8 "$d/c/converge-strategy.png" | od -An -tx1 | grep -q "89 50 4e 47" || { echo "plot is not a PNG"; exit 1; }
 # The second run reuses the cached reference.
-"$ptcr" converge builtin:cornell --out "$d/c" --budget 0.2 --reference-spp 128 --width 32 --configs mis -q
+"$ptcr" converge builtin:cornell --out "$d/c" --budget 0.2 --reference-spp 128 --width 40 --configs mis -q
 grep -q "cached in" "$d/c/converge.md" || { echo "reference not reused"; exit 1; }
 # Unknown configurations are usage errors.
 set +e
