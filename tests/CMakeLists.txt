@@ -34,6 +34,11 @@ target_link_libraries(ptcr_lights_tests PRIVATE ptcr_renderer Catch2::Catch2 Pkg
 target_compile_definitions(ptcr_lights_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ptcr_lights_tests PROPERTIES LABELS "unit")
 
+# Accuracy against time: light strategies, noise estimate, denoiser, adaptive sampling.
+add_executable(ptcr_accuracy_tests main.cpp test_accuracy.cpp)
+target_link_libraries(ptcr_accuracy_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)
+catch_discover_tests(ptcr_accuracy_tests PROPERTIES LABELS "unit")
+
 # Command-line contract: exit codes and messages of the real binary.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(ptcr_bin $<TARGET_FILE:ptcr>)
@@ -75,9 +80,18 @@ ptcr_cli_test(sky_render 0 "wrote .*sky.png" render builtin:furnace --sky --sun-
 ptcr_cli_test(bad_turbidity 2 "--turbidity must be" render builtin:furnace --turbidity 50)
 ptcr_cli_test(bad_sun_elevation 2 "--sun-elevation must be" render builtin:furnace --sun-elevation nan)
 ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr)
+# Accuracy options (docs/accuracy-vs-time.md).
+ptcr_cli_test(bad_light_strategy 2 "--light-strategy" render builtin:cornell --light-strategy foo)
+ptcr_cli_test(bad_noise_target 2 "--noise-target" render builtin:cornell --noise-target -1)
+ptcr_cli_test(converge_needs_out 2 "--out" converge builtin:cornell)
+ptcr_cli_test(converge_reference_exclusive 2 "exclusive" converge builtin:cornell --out x --reference r.exr --reference-spp 8)
+ptcr_cli_test(converge_missing_reference 1 "error: .*no-such-ref.exr" converge builtin:cornell -q --out ${CMAKE_CURRENT_BINARY_DIR}/conv --reference no-such-ref.exr)
 # A real render through the CLI, all three formats, with statistics.
 add_test(NAME cli.render_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_outputs.sh ${ptcr_bin})
 set_tests_properties(cli.render_outputs PROPERTIES LABELS "cli")
+# ptcr converge on a tiny image, --denoise and --noise-target (docs/accuracy-vs-time.md).
+add_test(NAME cli.accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/accuracy.sh ${ptcr_bin})
+set_tests_properties(cli.accuracy PROPERTIES LABELS "cli")
 
 add_executable(ptcr_slow_tests slow/test_slow.cpp)
 target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)

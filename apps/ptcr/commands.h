@@ -31,6 +31,12 @@ struct RenderOptions {
     double exposure = 0.0;
     std::string tonemap;  ///< empty: neutral, or none for debug views
     bool no_bvh = false;
+    bool denoise = false;        ///< --denoise: write the denoised image, the raw one as OUTPUT.raw.exr
+    int denoise_iterations = 5;  ///< --denoise-iterations
+    double denoise_median = 0.0; ///< --denoise-median: 3x3 median blend before the wavelet filter
+    std::string light_strategy;  ///< --light-strategy: mis, bsdf, nee, mixture
+    double noise_target = 0.0;   ///< --noise-target: stop once the estimated relative noise is this
+    bool adaptive = false;       ///< --adaptive: adaptive sampling
     // Lighting (render_lights.cpp).
     std::string env;
     std::optional<double> env_intensity, env_rotation, sun_elevation, sun_azimuth, turbidity;
@@ -79,5 +85,17 @@ struct BenchOptions {
 };
 void add_bench_command(CLI::App& app, BenchOptions& opt);
 int run_bench(const BenchOptions& opt);
+struct ConvergeOptions {
+    std::string scene, out, reference, configs;
+    long long reference_spp = 0;  ///< 0: not given (4096)
+    double budget = 10.0;         ///< seconds per configuration
+    int width = 128, height = 0;
+    int threads = 0;
+    unsigned long long seed = 0;
+    bool cpu_time = false;  ///< --cpu-time: measure process CPU time (fairer on a shared machine)
+    bool quiet = false;
+};
+void add_converge_command(CLI::App& app, ConvergeOptions& opt);
+int run_converge(const ConvergeOptions& opt);
 
 }  // namespace ptcr::cli

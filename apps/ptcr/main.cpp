@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     add_info_command(app, info_opt);
     BenchOptions bench_opt;
     add_bench_command(app, bench_opt);
+    ConvergeOptions converge_opt;
+    add_converge_command(app, converge_opt);
     CLI::App* scenes = app.add_subcommand("scenes", "List the built-in scenes, one per line");
     ViewOptions view_opt;
     add_view_command(app, view_opt);
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("render")) return run_render(render_opt);
         if (app.got_subcommand("info")) return run_info(info_opt);
         if (app.got_subcommand("bench")) return run_bench(bench_opt);
+        if (app.got_subcommand("converge")) return run_converge(converge_opt);
         if (scenes->parsed()) return run_scenes();
         return run_view(view_opt);  // no command: the viewer on builtin:cornell
     } catch (const std::exception& e) {
