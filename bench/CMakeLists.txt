@@ -10,3 +10,6 @@ set_target_properties(ptcr_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJ
 add_executable(ptcr_kernel_bench kernel_bench.cpp)
 target_link_libraries(ptcr_kernel_bench PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(ptcr_many_lights_bench many_lights_bench.cpp)
+target_link_libraries(ptcr_many_lights_bench PRIVATE ptcr_renderer ptcr_warnings)
+set_target_properties(ptcr_many_lights_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,6 +8,7 @@ add_library(ptcr_renderer STATIC
   film.cpp
   image_io.cpp
   integrator.cpp
+  light_tree.cpp
   lights.cpp
   lobes.cpp
   material_eval.cpp

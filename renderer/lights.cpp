@@ -1,5 +1,6 @@
 #include "renderer/lights.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "renderer/render_scene.h"
@@ -15,11 +16,132 @@ double Light::power() const {
     return (two_sided ? 2.0 : 1.0) * per_area * area * double(luminance(emission));
 }
 
-void LightSampler::build(const std::vector<Light>& lights) {
+std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& light) {
+    LightBounds b;
+    const double power = light.power();
+    b.phi = std::isfinite(power) ? static_cast<float>(std::fmin(power, 1e30)) : 0.0f;
+    switch (light.kind) {
+    case LightKind::Triangle: {
+        const TriangleVerts& t = scene.triangle(light.index);
+        b.box.grow(t.p0);
+        b.box.grow(t.p1);
+        b.box.grow(t.p2);
+        const Vec3 n = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
+        const float len = glm::length(n);
+        if (len > 0.0f && std::isfinite(len)) {
+            b.w = n / len;
+            b.cos_o = 1.0f;
+            b.two_sided = light.two_sided;
+        } else {
+            b.cos_o = -1.0f;
+        }
+        b.cos_e = 0.0f;  // emits into the hemisphere around the normal
+        return b;
+    }
+    case LightKind::Sphere:
+        b.box = scene.sphere(light.index).bounds();
+        b.cos_o = -1.0f;
+        b.cos_e = 0.0f;
+        return b;
+    case LightKind::Punctual: {
+        const PunctualLight& p = scene.lighting().punctual[light.index];
+        if (p.kind == LightDesc::Kind::Directional) return std::nullopt;
+        b.box.grow(p.position);
+        if (p.kind == LightDesc::Kind::Spot) {
+            b.w = p.direction;
+            b.cos_o = 1.0f;
+            b.cos_e = std::clamp(p.cos_outer, -1.0f, 0.999999f);
+        } else {
+            b.cos_o = -1.0f;
+            b.cos_e = 0.0f;
+        }
+        return b;
+    }
+    case LightKind::Sun:
+    case LightKind::Environment: return std::nullopt;
+    }
+    return std::nullopt;
+}
+
+void LightSampler::build(const RenderScene& scene, LightSelection selection) {
+    const std::vector<Light>& lights = scene.lights();
+    selection_ = selection;
+    slot_.clear();
+    distant_.clear();
+    tree_ = LightTree{};
+    p_distant_ = 0.0f;
     std::vector<double> w;
-    w.reserve(lights.size());
-    for (const Light& l : lights) w.push_back(l.power());
+    if (selection == LightSelection::Power) {
+        for (const Light& l : lights) w.push_back(l.power());
+        dist_ = Distribution1D(w);
+        return;
+    }
+    std::vector<LightBounds> bounds(lights.size());
+    slot_.assign(lights.size(), -1);
+    double p_bounded = 0.0, p_far = 0.0;
+    for (size_t i = 0; i < lights.size(); ++i) {
+        auto b = light_bounds(scene, lights[i]);
+        const double pw = lights[i].power();
+        if (b) {
+            bounds[i] = *b;
+            if (std::isfinite(pw)) p_bounded += pw;
+        } else {
+            bounds[i].phi = 0.0f;
+            slot_[i] = static_cast<int32_t>(distant_.size());
+            distant_.push_back(static_cast<uint32_t>(i));
+            w.push_back(pw);
+            if (std::isfinite(pw)) p_far += pw;
+        }
+    }
+    tree_.build(bounds);
+    // Distant lights get their share of the power, kept within [0.1, 0.9] when both kinds are
+    // present: the tree's local choice cannot see how much of the sky a point sees.
+    if (!(p_far > 0.0)) {
+        distant_.clear();
+        w.clear();
+        p_distant_ = 0.0f;
+    } else if (tree_.empty()) {
+        p_distant_ = 1.0f;
+    } else {
+        p_distant_ = static_cast<float>(std::clamp(p_far / (p_far + p_bounded), 0.1, 0.9));
+    }
     dist_ = Distribution1D(w);
+    // empty() must mean "no light at all": keep dist_ non-empty when only the tree has lights.
+    if (dist_.empty() && !tree_.empty()) dist_ = Distribution1D(std::vector<double>{1.0});
+}
+
+std::optional<LightChoice> LightSampler::sample(float u, const Vec3& p) const {
+    if (selection_ == LightSelection::Power) {
+        if (dist_.empty()) return std::nullopt;
+        size_t i = dist_.sample(u);
+        float pmf = dist_.pmf(i);
+        if (!(pmf > 0.0f)) return std::nullopt;
+        return LightChoice{static_cast<uint32_t>(i), pmf};
+    }
+    if (u < p_distant_) {
+        const float ur = std::fmin(u / p_distant_, 0x1.fffffep-1f);
+        const size_t k = dist_.sample(ur);
+        const float pmf = p_distant_ * dist_.pmf(k);
+        if (k >= distant_.size() || !(pmf > 0.0f)) return std::nullopt;
+        return LightChoice{distant_[k], pmf};
+    }
+    const float ur = std::fmin((u - p_distant_) / (1.0f - p_distant_), 0x1.fffffep-1f);
+    auto c = tree_.sample(ur, p);
+    if (c) c->pmf *= 1.0f - p_distant_;
+    return c;
+}
+
+float LightSampler::distant_pmf(size_t light) const {
+    if (selection_ == LightSelection::Power) return dist_.pmf(light);
+    if (light >= slot_.size() || slot_[light] < 0) return 0.0f;
+    return p_distant_ * dist_.pmf(size_t(slot_[light]));
+}
+
+float LightSampler::pmf(size_t light, const Vec3& p) const {
+    if (selection_ == LightSelection::Power) return dist_.pmf(light);
+    if (light >= slot_.size()) return 0.0f;
+    if (slot_[light] >= 0) return distant_pmf(light);
+    return (1.0f - p_distant_) * tree_.pmf(static_cast<uint32_t>(light), p);
 }
 
 Vec3 emission_toward(const Vec3& le, bool two_sided, bool cosine, const Vec3& ng, const Vec3& w) {
@@ -97,9 +219,10 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
                                         float u_choose, Vec2 u) {
     const LightSampler& ls = scene.light_sampler();
     if (ls.empty()) return std::nullopt;
-    size_t li = ls.sample(u_choose);
-    float pmf = ls.pmf(li);
-    const Light& light = scene.lights()[li];
+    auto choice = ls.sample(u_choose, ref.p);
+    if (!choice) return std::nullopt;
+    const float pmf = choice->pmf;
+    const Light& light = scene.lights()[choice->light];
     if (!light.is_area()) {
         auto s = sample_distant_or_punctual(scene, light, ref.p, u);
         if (s) s->pdf *= pmf;
@@ -162,7 +285,8 @@ float light_pdf(const RenderScene& scene, uint32_t li, const Vec3& ref_p, const 
                 const Vec3& ng_light) {
     const Light& light = scene.lights()[li];
     if (!light.is_area()) return 0.0f;  // not hit by rays: see infinite_light_pdf
-    float pmf = scene.light_sampler().pmf(li);
+    float pmf = scene.light_sampler().pmf(li, ref_p);
+    if (!(pmf > 0.0f)) return 0.0f;
     if (light.kind == LightKind::Triangle)
         return pmf * area_to_solid_angle(static_cast<float>(1.0 / light.area), ref_p, p_light, ng_light);
     const SphereShape& sph = scene.sphere(light.index);
@@ -185,8 +309,8 @@ float infinite_light_pdf(const RenderScene& scene, const Vec3& w) {
     const SceneLighting& lt = scene.lighting();
     const LightSampler& ls = scene.light_sampler();
     float pdf = 0.0f;
-    if (lt.env_light >= 0) pdf += ls.pmf(size_t(lt.env_light)) * lt.env->pdf(w);
-    if (lt.sun_light >= 0 && !lt.sun->delta()) pdf += ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w);
+    if (lt.env_light >= 0) pdf += ls.distant_pmf(size_t(lt.env_light)) * lt.env->pdf(w);
+    if (lt.sun_light >= 0 && !lt.sun->delta()) pdf += ls.distant_pmf(size_t(lt.sun_light)) * lt.sun->pdf(w);
     return pdf;
 }
 
@@ -202,13 +326,13 @@ Vec3 escaped_radiance(const RenderScene& scene, const Vec3& d, float bsdf_pdf, b
         float pdf = 0.0f;
         Vec3 le = lt.env->eval_pdf(w, &pdf);
         if (mis && lt.env_light >= 0 && le != Vec3(0.0f))
-            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.env_light)) * pdf);
+            le *= power_heuristic(bsdf_pdf, ls.distant_pmf(size_t(lt.env_light)) * pdf);
         L += le;
     }
     if (lt.sun && !lt.sun->delta()) {
         Vec3 le = lt.sun->eval(w);
         if (mis && lt.sun_light >= 0 && le != Vec3(0.0f))
-            le *= power_heuristic(bsdf_pdf, ls.pmf(size_t(lt.sun_light)) * lt.sun->pdf(w));
+            le *= power_heuristic(bsdf_pdf, ls.distant_pmf(size_t(lt.sun_light)) * lt.sun->pdf(w));
         L += le;
     }
     return L;

@@ -1,12 +1,15 @@
 #pragma once
 // Emitters and their sampling. Emissive triangles and spheres are area lights; the sun,
 // environment (map or sky) and punctual lights (renderer/scene_lighting.h) join them in one
-// LightSampler, every light chosen with probability proportional to its power (docs/lights.md).
+// LightSampler. It chooses a light by power alone, or (the default) the distant lights by power
+// with a fixed probability and the bounded ones with a light tree (renderer/light_tree.h) that
+// favours lights near and facing the reference point (docs/lights.md).
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "engine/math.h"
+#include "renderer/light_tree.h"
 #include "renderer/ray.h"
 #include "renderer/sampling.h"
 
@@ -43,15 +46,37 @@ struct LightSample {
     bool delta = false; ///< a delta light: pdf is the selection probability, no MIS
 };
 
+/// How one light is chosen per shading point.
+enum class LightSelection : uint8_t {
+    Power,  ///< probability proportional to power, the same everywhere
+    Tree,   ///< distant lights by power, bounded lights by a light tree (depends on the point)
+};
+
+/// Bounds of a light for the light tree; nothing for distant lights (sun, environment,
+/// directional), which the tree leaves out.
+std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& light);
+
 class LightSampler {
 public:
-    void build(const std::vector<Light>& lights);
+    /// Builds over scene.lights(); the tree's bounds come from the scene's geometry.
+    void build(const RenderScene& scene, LightSelection selection);
     bool empty() const { return dist_.empty(); }
-    size_t sample(float u) const { return dist_.sample(u); }
-    float pmf(size_t light) const { return dist_.pmf(light); }
+    LightSelection selection() const { return selection_; }
+    /// A light chosen from the point `p`; nothing when no light can reach it.
+    std::optional<LightChoice> sample(float u, const Vec3& p) const;
+    /// Probability with which sample() picks `light` from `p`.
+    float pmf(size_t light, const Vec3& p) const;
+    /// Probability of a distant light (independent of the point); 0 for a bounded one.
+    float distant_pmf(size_t light) const;
+    const LightTree& tree() const { return tree_; }
 
 private:
-    Distribution1D dist_;
+    LightSelection selection_ = LightSelection::Power;
+    Distribution1D dist_;           ///< Power: all lights. Tree: the distant lights only
+    std::vector<int32_t> slot_;     ///< Tree: per light its index in distant_, -1 if bounded
+    std::vector<uint32_t> distant_; ///< Tree: light ids of the distant lights
+    float p_distant_ = 0.0f;        ///< Tree: probability of choosing a distant light
+    LightTree tree_;
 };
 
 /// Radiance `le` of an emitter leaving a surface with geometric normal `ng` towards `w` (any

@@ -190,7 +190,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 
     // Background, sun and punctual lights join the area lights (renderer/scene_lighting.h).
     s.lighting_ = bake_lighting(desc, opt.background_override, s.bounds_, s.lights_, s.effects_, diag);
-    s.light_sampler_.build(s.lights_);
+    s.light_sampler_.build(s, opt.light_selection);
     return scene;
 }
 

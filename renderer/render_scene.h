@@ -57,6 +57,7 @@ struct MaterialPoint {
 struct BakeOptions {
     std::optional<Vec3> background_override;  ///< replaces the scene's background
     bool use_bvh = true;  ///< false: brute-force every primitive (to show what the BVH buys)
+    LightSelection light_selection = LightSelection::Tree;  ///< how NEE chooses a light
 };
 
 class RenderScene {

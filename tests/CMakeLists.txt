@@ -28,7 +28,7 @@ foreach(suite texture gltf obj scn native)
 endforeach()
 
 # Lights, environment maps and the sky (docs/lights.md).
-add_executable(ptcr_lights_tests main.cpp test_lights_sampling.cpp test_lights_render.cpp test_lights_scene.cpp)
+add_executable(ptcr_lights_tests main.cpp test_lights_sampling.cpp test_lights_render.cpp test_lights_scene.cpp test_light_tree.cpp)
 target_link_libraries(ptcr_lights_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
 target_compile_definitions(ptcr_lights_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ptcr_lights_tests PROPERTIES LABELS "unit")

@@ -311,15 +311,15 @@ TEST_CASE("sample_light over sky + sun: pdf equals the pmf-weighted pdf MIS uses
             REQUIRE(is_finite(smp->le));
             REQUIRE(std::isfinite(smp->pdf));
             REQUIRE(smp->pdf > 0.0f);
-            size_t li = ls.sample(uc);
+            size_t li = ls.sample(uc, ref.p)->light;
             if (smp->delta) {
                 ++n_delta;
-                REQUIRE(smp->pdf == ls.pmf(li));
+                REQUIRE(smp->pdf == ls.pmf(li, ref.p));
                 continue;
             }
             float expect = li == size_t(sc.lighting().sun_light)
-                               ? ls.pmf(li) * sc.lighting().sun->pdf(smp->wi)
-                               : ls.pmf(li) * sc.lighting().env->pdf(smp->wi);
+                               ? ls.pmf(li, ref.p) * sc.lighting().sun->pdf(smp->wi)
+                               : ls.pmf(li, ref.p) * sc.lighting().env->pdf(smp->wi);
             // Equal except within rounding of a table cell's edge.
             if (std::fabs(smp->pdf - expect) > 1e-3f * expect) ++mismatch;
             if (li == size_t(sc.lighting().sun_light)) ++sun_hits;
