@@ -29,7 +29,10 @@ SceneDesc many_lights(int n, uint32_t seed, bool sun, bool omni_only = false) {
     f.transform = scale_matrix({6, 1, 6});
     s.add_object(f);
     for (int i = 0; i < n; ++i) {
-        const Vec3d pos(-5.0 + 10.0 * U(rng), 0.4 + 1.6 * U(rng), -5.0 + 10.0 * U(rng));
+        const double px = -5.0 + 10.0 * double(U(rng));
+        const double py = 0.4 + 1.6 * double(U(rng));
+        const double pz = -5.0 + 10.0 * double(U(rng));
+        const Vec3d pos(px, py, pz);
         const float power = std::pow(10.0f, 2.0f * U(rng));
         const Vec3 col(0.4f + 0.6f * U(rng), 0.4f + 0.6f * U(rng), 0.4f + 0.6f * U(rng));
         const int kind = omni_only ? 1 + i % 2 : i % 6;
