@@ -2,6 +2,7 @@
 // a high-spp reference (light tree), then both selections at equal sample counts and at equal
 // time, printing relMSE against the reference and timings. Prints figures; never fails.
 //   ptcr_many_lights_bench [--lights N] [--size W] [--spp S] [--ref-spp R] [SCENE...]
+// PTCR_BENCH_DUMP=DIR writes the reference and equal-spp images there as PNG.
 // With no SCENE: a generated grid of N lights (default 1024) over a floor, and builtin:seed-glow-fog.
 #include <chrono>
 #include <cmath>
@@ -14,14 +15,16 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/scene_loader.h"
+#include "renderer/image_io.h"
 #include "renderer/render_session.h"
 
 using namespace ptcr;
 
 namespace {
 
-// A floor under a jittered grid of `n` small lights (one-sided quads facing down, spheres,
-// point lights) whose powers span three decades.
+// A floor under a jittered grid of `n` small lights (one-sided quads facing down and point
+// lights) whose powers span three decades. The camera sees the quads' dark backs, so pixel
+// noise comes from lighting the floor, not from sub-pixel emitters.
 SceneDesc grid_scene(int n) {
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> U(0.0f, 1.0f);
@@ -49,13 +52,8 @@ SceneDesc grid_scene(int n) {
         }
         ObjectDesc o;
         o.material = s.add_material(diffuse_material("lamp" + std::to_string(i), Vec3(0.0f), col * power));
-        if (i % 5 == 3) {
-            o.shape = ShapeKind::Sphere;
-            o.transform = compose_trs(pos, {0, 0, 0}, {0.04, 0.04, 0.04});
-        } else {
-            o.shape = ShapeKind::Quad;
-            o.transform = compose_trs(pos, {180, 0, 0}, {0.05, 1, 0.05});
-        }
+        o.shape = ShapeKind::Quad;
+        o.transform = compose_trs(pos, {180, 0, 0}, {0.05, 1, 0.05});
         s.add_object(o);
     }
     CameraDesc cam;
@@ -123,6 +121,12 @@ void bench(const SceneDesc& desc, int size, uint64_t spp, uint64_t ref_spp) {
                 static_cast<unsigned long long>(spp), rel_mse(eq[0].snap, ref.snap), eq[0].seconds,
                 rel_mse(eq[1].snap, ref.snap), eq[1].seconds,
                 rel_mse(eq[0].snap, ref.snap) / rel_mse(eq[1].snap, ref.snap));
+    if (const char* dir = std::getenv("PTCR_BENCH_DUMP")) {  // images to look at
+        const std::string base = std::string(dir) + "/" + desc.name;
+        write_image(base + "-ref.png", ImageRgbF{size, size, ref.snap.rgb});
+        write_image(base + "-power.png", ImageRgbF{size, size, eq[0].snap.rgb});
+        write_image(base + "-tree.png", ImageRgbF{size, size, eq[1].snap.rgb});
+    }
     // Equal time: the power sampler gets the samples it can take in the tree's time.
     const double per_spp = eq[0].seconds / double(spp);
     const auto spp_p = std::max<uint64_t>(1, uint64_t(std::llround(eq[1].seconds / per_spp)));

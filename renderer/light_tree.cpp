@@ -21,7 +21,10 @@ double sin_sub_clamped(double sin_a, double cos_a, double sin_b, double cos_b) {
     return sin_a * cos_b - cos_a * sin_b;
 }
 
-// pbrt-v4's cost of a node: power x solid-angle measure of the cone x box area x aspect.
+// pbrt-v4's cost of a node: power x solid-angle measure of the cone x box size x aspect, with
+// the box's size measured by its squared half perimeter instead of its surface area: lights on
+// a plane have flat boxes of near-zero area, and area-based costs then peel off one thin row
+// at a time, giving deep trees in which every level wastes probability.
 double node_cost(const LightBounds& b, int axis) {
     const double theta_o = safe_acos(b.cos_o), theta_e = safe_acos(b.cos_e);
     const double theta_w = std::fmin(theta_o + theta_e, M_PI);
@@ -32,7 +35,8 @@ double node_cost(const LightBounds& b, int axis) {
     const Vec3 e = b.box.extent();
     const double emax = double(std::max({e.x, e.y, e.z}));
     const double kr = e[axis] > 0.0f ? emax / double(e[axis]) : 1.0;
-    return double(b.phi) * m_omega * kr * double(b.box.area());
+    const double half_perimeter = double(e.x) + double(e.y) + double(e.z);
+    return double(b.phi) * m_omega * kr * half_perimeter * half_perimeter;
 }
 
 }  // namespace
