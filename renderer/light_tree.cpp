@@ -120,25 +120,22 @@ void LightTree::build(const std::vector<LightBounds>& lights) {
 void LightTree::build_rec(int32_t node, std::vector<uint32_t>& ids, size_t begin, size_t end, int depth,
                           const std::vector<LightBounds>& lights) {
     depth_ = std::max(depth_, depth);
-    LightBounds all;
-    all.phi = 0.0f;
-    Aabb cbox;
-    for (size_t i = begin; i < end; ++i) {
-        all = merge(all, lights[ids[i]]);
-        cbox.grow(lights[ids[i]].box.center());
-    }
-    nodes_[size_t(node)].b = all;
     if (end - begin == 1) {
+        nodes_[size_t(node)].b = lights[ids[begin]];
         nodes_[size_t(node)].light = ids[begin];
         leaf_of_[ids[begin]] = node;
         return;
     }
-    // Binned split minimizing pbrt-v4's cost; a median split when it fails or the tree is deep.
+    Aabb cbox;
+    for (size_t i = begin; i < end; ++i) cbox.grow(lights[ids[i]].box.center());
+    // Binned split minimizing pbrt-v4's cost over small ranges; a spatial median split over
+    // large ones (binning cones is the build's main cost), when binning fails or when deep.
     constexpr int kBins = 12;
+    constexpr size_t kMaxBinned = 1024;
     size_t mid = begin + (end - begin) / 2;
     const Vec3 ce = cbox.extent();
     bool split = false;
-    if (depth < 48) {
+    if (depth < 48 && end - begin <= kMaxBinned) {
         double best = INFINITY;
         int best_axis = -1, best_bin = -1;
         for (int axis = 0; axis < 3; ++axis) {
@@ -196,6 +193,7 @@ void LightTree::build_rec(int32_t node, std::vector<uint32_t>& ids, size_t begin
     nodes_[size_t(c + 1)].parent = node;
     build_rec(c, ids, begin, mid, depth + 1, lights);
     build_rec(c + 1, ids, mid, end, depth + 1, lights);
+    nodes_[size_t(node)].b = merge(nodes_[size_t(c)].b, nodes_[size_t(c + 1)].b);
 }
 
 std::optional<LightChoice> LightTree::sample(float u, const Vec3& p) const {
