@@ -13,3 +13,6 @@ set_target_properties(ptcr_kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PR
 add_executable(ptcr_image_compare image_compare.cpp)
 target_link_libraries(ptcr_image_compare PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_image_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(ptcr_many_lights_bench many_lights_bench.cpp)
+target_link_libraries(ptcr_many_lights_bench PRIVATE ptcr_renderer ptcr_warnings)
+set_target_properties(ptcr_many_lights_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

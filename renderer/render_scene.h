@@ -59,6 +59,7 @@ struct BakeOptions {
     std::optional<Vec3> background_override;  ///< replaces the scene's background
     bool use_bvh = true;  ///< false: brute-force every primitive (to show what the BVH buys)
     bool scalar_traversal = false;  ///< force the scalar path of the wide BVH (tests, benchmarks)
+    LightSelection light_selection = LightSelection::Tree;  ///< how NEE chooses a light
 };
 
 class RenderScene {
