@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "engine/editor/manipulate.h"
+#include "ui/panels/edit_widgets.h"
 #include "ui/screenshot.h"
 
 namespace ptcr::ui {
@@ -150,7 +151,8 @@ void App::replace_document(SceneDesc scene, const std::string& path, std::shared
         cam_.reset(doc_->scene().cameras.front());
     } else {
         Aabb3d b = scene_world_bounds(doc_->scene());
-        cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0));
+        const double aspect = win_h_ > 0 ? double(win_w_) / double(win_h_) : 1.6;
+        cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0, aspect));
     }
     if (doc_->scene().settings.max_bounces > 0) rs_.integrator.max_bounces = doc_->scene().settings.max_bounces;
     rs_.integrator.sampler = doc_->scene().settings.sampler;
@@ -230,6 +232,9 @@ void App::frame() {
         panel_messages();
     }
     draw_modals();
+    // An edit step left open by a widget closes once nothing is active, also when F1 hides
+    // every panel (the panels call this themselves only while they are drawn).
+    close_idle_edit(*doc_);
     handle_keys();
     handle_mouse();
     if (fly_mode_) fly_step(frame_dt_);

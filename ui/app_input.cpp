@@ -39,7 +39,7 @@ void App::autofocus() {
 void App::frame_selection() {
     Aabb3d b = doc_->selected() >= 0 ? object_world_bounds(doc_->scene(), doc_->selected())
                                      : scene_world_bounds(doc_->scene());
-    if (!b.empty()) cam_.frame(b.lo, b.hi);
+    if (!b.empty()) cam_.frame(b.lo, b.hi, win_h_ > 0 ? double(win_w_) / double(win_h_) : 1.0);
 }
 
 void App::fly_step(double dt) {
@@ -173,7 +173,9 @@ void App::handle_keys() {
         const bool ctrl = (kp.mods & GLFW_MOD_CONTROL) != 0, shift = (kp.mods & GLFW_MOD_SHIFT) != 0;
         const int k = kp.key;
         if (k == GLFW_KEY_ESCAPE) {
+            // Esc backs out one level: fly mode, then the selection, then the viewer.
             if (fly_mode_) fly_mode_ = false;
+            else if (doc_->selected() >= 0) doc_->select(-1);
             else request_quit();
         }
         if (k == GLFW_KEY_F1) panels_.all_hidden = !panels_.all_hidden;
@@ -188,9 +190,9 @@ void App::handle_keys() {
         if (ctrl && k == GLFW_KEY_Y) doc_->redo();
         if (ctrl && k == GLFW_KEY_D && doc_->selected() >= 0) doc_->duplicate_object(doc_->selected());
         if (ctrl && k == GLFW_KEY_S) {
-            if (doc_->path().empty() || shift) {
+            if (!saves_in_place(doc_->path()) || shift) {
                 dialog_purpose_ = DialogPurpose::SaveAs;
-                file_dialog_.open("Save scene as", {".json"}, true, doc_->path().empty() ? "scene.json" : doc_->path());
+                file_dialog_.open("Save scene as", {".json"}, true, save_as_default(doc_->path()));
             } else {
                 save_as(doc_->path());
             }

@@ -33,10 +33,11 @@ void App::draw_menu() {
             dialog_purpose_ = DialogPurpose::Open;
             file_dialog_.open("Open scene", kSceneExts, false, doc_->path());
         }
-        if (ImGui::MenuItem("Save", "Ctrl+S", false, !doc_->path().empty())) save_as(doc_->path());
+        // Only native .json scenes are saved in place; an opened glTF / OBJ is saved as .json.
+        if (ImGui::MenuItem("Save", "Ctrl+S", false, saves_in_place(doc_->path()))) save_as(doc_->path());
         if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) {
             dialog_purpose_ = DialogPurpose::SaveAs;
-            file_dialog_.open("Save scene as", {".json"}, true, doc_->path().empty() ? "scene.json" : doc_->path());
+            file_dialog_.open("Save scene as (native .json)", {".json"}, true, save_as_default(doc_->path()));
         }
         if (ImGui::MenuItem("Import (add to scene)...")) {
             dialog_purpose_ = DialogPurpose::Import;
@@ -82,6 +83,12 @@ void App::draw_menu() {
         if (ImGui::MenuItem("Fly mode", "Tab", fly_mode_)) fly_mode_ = !fly_mode_;
         ImGui::EndMenu();
     }
+    // First-time users look for the controls under Help.
+    if (ImGui::BeginMenu("Help")) {
+        ImGui::MenuItem("Mouse and keyboard controls", nullptr, &panels_.help);
+        ImGui::TextDisabled("LMB drag: orbit, RMB drag: pan, wheel: zoom, click: select");
+        ImGui::EndMenu();
+    }
     RenderStats s = ctrl_.stats();
     ImGui::SameLine(ImGui::GetWindowWidth() - 420);
     ImGui::TextDisabled("%s%s  %llu spp  %.1f fps", doc_->dirty() ? "* " : "",
@@ -110,7 +117,7 @@ void App::draw_modals() {
         ImGui::Text("The scene has unsaved changes. Quit anyway?");
         if (ImGui::Button("Quit without saving")) quit_ = true;
         ImGui::SameLine();
-        if (!doc_->path().empty() && ImGui::Button("Save and quit")) {
+        if (saves_in_place(doc_->path()) && ImGui::Button("Save and quit")) {
             save_as(doc_->path());
             if (!doc_->dirty()) quit_ = true;
         }

@@ -28,16 +28,43 @@ void CameraController::reset(const CameraDesc& c) {
     velocity_ = Vec3d(0.0);
 }
 
-CameraDesc CameraController::framing(const Vec3d& lo, const Vec3d& hi, double vfov_deg) {
+double CameraController::fit_distance(const Vec3d& lo, const Vec3d& hi, const Vec3d& forward, const Vec3d& up_hint,
+                                      double vfov_deg, double aspect, double margin) {
+    const Vec3d center = 0.5 * (lo + hi);
+    const double radius = 0.5 * glm::length(hi - lo);
+    if (!(radius > 0.0) || !std::isfinite(radius) || !is_finite(center)) return 1.0;
+    const Vec3d f = glm::normalize(forward);
+    Vec3d r = glm::cross(f, up_hint);
+    if (!(glm::length(r) > 1e-9)) r = glm::cross(f, Vec3d(1, 0, 0));
+    r = glm::normalize(r);
+    const Vec3d u = glm::cross(r, f);
+    const double tan_v = std::tan(glm::radians(std::clamp(vfov_deg, 1.0, 170.0)) / 2.0);
+    const double tan_h = tan_v * (aspect > 0.0 && std::isfinite(aspect) ? aspect : 1.0);
+    // Corner q (relative to the centre) at depth D + q.f must satisfy |q.r| <= m tan_h (D + q.f)
+    // and |q.u| <= m tan_v (D + q.f); every corner must also be in front of the eye.
+    double d = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        const Vec3d c{(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
+        const Vec3d q = c - center;
+        const double z = glm::dot(q, f);
+        d = std::max(d, std::abs(glm::dot(q, r)) / (margin * tan_h) - z);
+        d = std::max(d, std::abs(glm::dot(q, u)) / (margin * tan_v) - z);
+        d = std::max(d, 1e-3 * radius - z);
+    }
+    return std::max(d, 1e-6);
+}
+
+CameraDesc CameraController::framing(const Vec3d& lo, const Vec3d& hi, double vfov_deg, double aspect) {
     CameraDesc c;
     c.name = "viewer";
     Vec3d center = 0.5 * (lo + hi);
-    double radius = 0.5 * glm::length(hi - lo);
-    if (!(radius > 0.0) || !std::isfinite(radius)) radius = 1.0;
     if (!is_finite(center)) center = Vec3d(0.0);
     c.vfov_deg = vfov_deg;
     c.target = center;
-    c.position = center + Vec3d(0.0, 0.0, radius / std::sin(glm::radians(vfov_deg / 2.0)));
+    // From the front, 25 degrees to the right and 15 degrees above.
+    const double yaw = glm::radians(25.0), pitch = glm::radians(15.0);
+    const Vec3d back{std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch)};
+    c.position = center + back * fit_distance(lo, hi, -back, Vec3d(0, 1, 0), vfov_deg, aspect);
     return c;
 }
 
@@ -65,12 +92,10 @@ void CameraController::zoom(double steps) {
     eye_ = t - forward() * distance_;
 }
 
-void CameraController::frame(const Vec3d& lo, const Vec3d& hi) {
-    Vec3d center = 0.5 * (lo + hi);
-    double radius = 0.5 * glm::length(hi - lo);
-    if (!(radius > 0.0) || !std::isfinite(radius)) radius = 0.5;
+void CameraController::frame(const Vec3d& lo, const Vec3d& hi, double aspect) {
+    const Vec3d center = 0.5 * (lo + hi);
     if (!is_finite(center)) return;
-    distance_ = 1.1 * radius / std::sin(glm::radians(std::clamp(vfov_deg, 1.0, 170.0)) / 2.0);
+    distance_ = fit_distance(lo, hi, forward(), Vec3d(0, 1, 0), vfov_deg, aspect);
     eye_ = center - forward() * distance_;
     fly_speed = std::max(1e-3, 0.5 * distance_);
 }

@@ -22,8 +22,14 @@ class CameraController {
 public:
     /// Starts from a scene camera (position, target, FOV, lens).
     void reset(const CameraDesc& camera);
-    /// A camera looking at the box [lo, hi] from the front (+Z), far enough to see it whole.
-    static CameraDesc framing(const Vec3d& lo, const Vec3d& hi, double vfov_deg);
+    /// A camera looking at the box [lo, hi] from the front (+Z), a little from the right and
+    /// above (so boxes read as 3D), as close as keeps all of it in a view of width / height
+    /// `aspect` (the whole box within 85% of the image, whatever its size: cm-scale models too).
+    static CameraDesc framing(const Vec3d& lo, const Vec3d& hi, double vfov_deg, double aspect = 1.0);
+    /// Distance from the centre of [lo, hi] along -forward that fits the box in the view (see
+    /// framing); `margin` is the fraction of the half-image the box may fill.
+    static double fit_distance(const Vec3d& lo, const Vec3d& hi, const Vec3d& forward, const Vec3d& up_hint,
+                               double vfov_deg, double aspect, double margin = 0.85);
 
     /// Orbit about the target by a drag of (dx, dy) pixels.
     void orbit(double dx, double dy);
@@ -32,8 +38,8 @@ public:
     void pan(double dx, double dy, double viewport_height);
     /// Wheel steps: positive moves towards the target.
     void zoom(double steps);
-    /// Look at the box [lo, hi] keeping the view direction.
-    void frame(const Vec3d& lo, const Vec3d& hi);
+    /// Look at the box [lo, hi] keeping the view direction (fitted as framing does).
+    void frame(const Vec3d& lo, const Vec3d& hi, double aspect = 1.0);
     /// Fly mode: move with the held keys for dt seconds, with smooth acceleration. Returns true
     /// if the camera moved. `collide` (optional) stops the eye short of the scene's surfaces.
     bool fly(const FlyInput& in, double dt, const CollisionQuery& collide = {});

@@ -70,6 +70,20 @@ void FileDialog::open(std::string title, std::vector<std::string> extensions, bo
     refresh();
 }
 
+bool saves_in_place(const std::string& path) {
+    if (path.empty()) return false;
+    std::string e = fs::path(path).extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e == ".json";
+}
+
+std::string save_as_default(const std::string& path) {
+    if (path.empty()) return "scene.json";
+    fs::path p(path);
+    if (saves_in_place(path)) return path;
+    return p.replace_extension(".json").string();
+}
+
 void FileDialog::refresh() {
     entries_ = list_directory(dir_, filter_ ? extensions_ : std::vector<std::string>{}, &error_);
 }

@@ -16,6 +16,12 @@ struct DirEntry {
 
 /// Directory entries of `dir` whose extension (lower case, with the dot) is in `extensions`
 /// (all files when empty), directories first, then by name. Hidden entries are left out.
+/// True when Save may write the document back to `path`: only native scenes (.json). A glTF,
+/// OBJ or .scn file is only read, never overwritten with native JSON.
+bool saves_in_place(const std::string& path);
+/// The file Save As proposes: `path` with a .json extension ("scene.json" for none).
+std::string save_as_default(const std::string& path);
+
 std::vector<DirEntry> list_directory(const std::string& dir, const std::vector<std::string>& extensions,
                                      std::string* error);
 

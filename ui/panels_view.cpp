@@ -41,7 +41,7 @@ void App::panel_camera() {
     ImGui::SameLine();
     if (ImGui::Button("Frame all")) {
         Aabb3d b = scene_world_bounds(doc_->scene());
-        if (!b.empty()) cam_.frame(b.lo, b.hi);
+        if (!b.empty()) cam_.frame(b.lo, b.hi, win_h_ > 0 ? double(win_w_) / double(win_h_) : 1.0);
     }
     const Vec3d e = cam_.eye(), t = cam_.target();
     ImGui::TextDisabled("eye %.2f %.2f %.2f", e.x, e.y, e.z);
@@ -84,7 +84,8 @@ void App::panel_help() {
         {"Ctrl+Z / Ctrl+Y", "undo / redo"}, {"Tab", "fly mode"},
         {"WASD, Space/Ctrl (E/Q)", "fly: move, up/down"}, {"Shift", "fly faster"},
         {"Arrows / RMB drag", "fly: look"}, {"P", "pause rendering"}, {"F1", "hide panels"},
-        {"F12", "screenshot (PNG + EXR)"}, {"Ctrl+O / Ctrl+S", "open / save"}, {"Esc", "quit"},
+        {"F12", "screenshot (PNG + EXR)"}, {"Ctrl+O / Ctrl+S", "open / save (.json)"},
+        {"Esc", "leave fly mode, deselect, or quit"},
     };
     if (ImGui::BeginTable("keys", 2)) {
         for (const auto& r : rows) {
@@ -110,7 +111,11 @@ void App::panel_scene() {
     };
     if (panels_.outline) {
         place(10, 26, 300, 250);
+        // New primitives go in front of the view the user is looking through, not the file's camera.
+        const CameraDesc view = cam_.camera();
         OutlineActions actions;
+        actions.view = &view;
+        actions.view_aspect = win_h_ > 0 ? double(win_w_) / double(win_h_) : 0.0;
         draw_outline_panel(*doc_, &panels_.outline, &actions);
         if (actions.view_camera >= 0 && actions.view_camera < static_cast<int>(doc_->scene().cameras.size()))
             cam_.reset(doc_->scene().cameras[static_cast<size_t>(actions.view_camera)]);

@@ -43,7 +43,7 @@ else()
 endif()
 
 if(PTCR_HAVE_VIEWER)
-  add_executable(ptcr_viewer_ui_tests ../main.cpp test_viewer_files.cpp)
+  add_executable(ptcr_viewer_ui_tests ../main.cpp test_viewer_files.cpp test_outline_view.cpp)
   target_link_libraries(ptcr_viewer_ui_tests PRIVATE ptcr_ui Catch2::Catch2 ptcr_warnings)
   catch_discover_tests(ptcr_viewer_ui_tests PROPERTIES LABELS "viewer;unit")
 endif()

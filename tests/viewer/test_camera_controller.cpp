@@ -1,4 +1,5 @@
 // The viewer camera: orbit, pan, zoom, framing and fly mode with collision.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -100,4 +101,38 @@ TEST_CASE("Fly mode accelerates smoothly and stops at walls", "[viewer]") {
     FlyInput none;
     for (int i = 0; i < 300; ++i) cc.fly(none, 0.01, wall);
     CHECK_FALSE(cc.moving());
+}
+
+TEST_CASE("Viewer framing fits any box tightly in the view, cm-scale models too", "[viewer]") {
+    struct Box {
+        Vec3d lo, hi;
+    };
+    const Box boxes[] = {
+        {{-0.01, 0.0, -0.007}, {0.013, 0.062, 0.009}},  // the Avocado: 6 cm tall
+        {{-1, -1, -1}, {1, 1, 1}},
+        {{-50, 0, -0.5}, {50, 3, 0.5}},      // wide and flat
+        {{100, 0, 100}, {100.2, 40, 100.2}},  // a tall pole far from the origin
+        {{-2, 0, -30}, {2, 1, 30}},          // deep along the view axis
+    };
+    for (double aspect : {1.6, 0.75}) {
+        for (const Box& b : boxes) {
+            const CameraDesc c = CameraController::framing(b.lo, b.hi, 40.0, aspect);
+            const ViewBasis v = view_basis(c, aspect);
+            double extent = 0.0;
+            for (int i = 0; i < 8; ++i) {
+                const Vec3d q{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z};
+                const Vec3d p = project(v, q);
+                CHECK(p.z > 0.0);
+                CHECK(std::abs(p.x) <= 0.851);
+                CHECK(std::abs(p.y) <= 0.851);
+                extent = std::max({extent, std::abs(p.x), std::abs(p.y)});
+            }
+            CHECK(extent > 0.84);  // tight: the box fills the view, however small it is
+            // The orbit camera keeps the same view, and F (frame) gives the same fit again.
+            CameraController cc;
+            cc.reset(c);
+            cc.frame(b.lo, b.hi, aspect);
+            CHECK(glm::length(cc.eye() - c.position) <= 1e-6 * glm::length(b.hi - b.lo) + 1e-9);
+        }
+    }
 }

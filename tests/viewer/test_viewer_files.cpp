@@ -40,3 +40,14 @@ TEST_CASE("Screenshot names carry the date, time and spp", "[viewer]") {
     const std::string name = screenshot_basename(256);
     CHECK(std::regex_match(name, std::regex(R"(ptcr-\d{8}-\d{6}-256spp)")));
 }
+
+TEST_CASE("Save never overwrites a glTF or OBJ with native JSON; Save As proposes a .json", "[viewer]") {
+    CHECK(saves_in_place("/tmp/scene.json"));
+    CHECK(saves_in_place("Scene.JSON"));
+    for (const char* p : {"", "/m/Duck.glb", "/m/Box.gltf", "bunny.obj", "old.scn", "noext"}) CHECK_FALSE(saves_in_place(p));
+    CHECK(save_as_default("") == "scene.json");
+    CHECK(save_as_default("/m/glTF/Duck.gltf") == "/m/glTF/Duck.json");
+    CHECK(save_as_default("/m/Duck.glb") == "/m/Duck.json");
+    CHECK(save_as_default("/s/a.json") == "/s/a.json");
+    for (const char* p : {"/m/Duck.glb", "x.obj", "y.scn"}) CHECK(saves_in_place(save_as_default(p)));
+}
