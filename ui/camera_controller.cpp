@@ -29,7 +29,7 @@ void CameraController::reset(const CameraDesc& c) {
 }
 
 double CameraController::fit_distance(const Vec3d& lo, const Vec3d& hi, const Vec3d& forward, const Vec3d& up_hint,
-                                      double vfov_deg, double aspect, double margin) {
+                                      double vfov_deg, double aspect, double margin_h, double margin_v) {
     const Vec3d center = 0.5 * (lo + hi);
     const double radius = 0.5 * glm::length(hi - lo);
     if (!(radius > 0.0) || !std::isfinite(radius) || !is_finite(center)) return 1.0;
@@ -47,8 +47,8 @@ double CameraController::fit_distance(const Vec3d& lo, const Vec3d& hi, const Ve
         const Vec3d c{(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
         const Vec3d q = c - center;
         const double z = glm::dot(q, f);
-        d = std::max(d, std::abs(glm::dot(q, r)) / (margin * tan_h) - z);
-        d = std::max(d, std::abs(glm::dot(q, u)) / (margin * tan_v) - z);
+        d = std::max(d, std::abs(glm::dot(q, r)) / (margin_h * tan_h) - z);
+        d = std::max(d, std::abs(glm::dot(q, u)) / (margin_v * tan_v) - z);
         d = std::max(d, 1e-3 * radius - z);
     }
     return std::max(d, 1e-6);

@@ -24,12 +24,13 @@ public:
     void reset(const CameraDesc& camera);
     /// A camera looking at the box [lo, hi] from the front (+Z), a little from the right and
     /// above (so boxes read as 3D), as close as keeps all of it in a view of width / height
-    /// `aspect` (the whole box within 85% of the image, whatever its size: cm-scale models too).
+    /// `aspect`, whatever its size (cm-scale models too): the box fills 75% of the image height
+    /// or the middle 50% of its width, the part the default panel layout leaves free.
     static CameraDesc framing(const Vec3d& lo, const Vec3d& hi, double vfov_deg, double aspect = 1.0);
     /// Distance from the centre of [lo, hi] along -forward that fits the box in the view (see
-    /// framing); `margin` is the fraction of the half-image the box may fill.
+    /// framing); `margin_h` / `margin_v` are the fractions of the image width / height it may fill.
     static double fit_distance(const Vec3d& lo, const Vec3d& hi, const Vec3d& forward, const Vec3d& up_hint,
-                               double vfov_deg, double aspect, double margin = 0.85);
+                               double vfov_deg, double aspect, double margin_h = 0.5, double margin_v = 0.75);
 
     /// Orbit about the target by a drag of (dx, dy) pixels.
     void orbit(double dx, double dy);

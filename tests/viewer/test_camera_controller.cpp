@@ -123,11 +123,11 @@ TEST_CASE("Viewer framing fits any box tightly in the view, cm-scale models too"
                 const Vec3d q{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z};
                 const Vec3d p = project(v, q);
                 CHECK(p.z > 0.0);
-                CHECK(std::abs(p.x) <= 0.851);
-                CHECK(std::abs(p.y) <= 0.851);
-                extent = std::max({extent, std::abs(p.x), std::abs(p.y)});
+                CHECK(std::abs(p.x) <= 0.501);  // the middle half of the width
+                CHECK(std::abs(p.y) <= 0.751);  // 75% of the height
+                extent = std::max({extent, std::abs(p.x) / 0.5, std::abs(p.y) / 0.75});
             }
-            CHECK(extent > 0.84);  // tight: the box fills the view, however small it is
+            CHECK(extent > 0.99);  // tight: the box fills that region, however small it is
             // The orbit camera keeps the same view, and F (frame) gives the same fit again.
             CameraController cc;
             cc.reset(c);

@@ -68,7 +68,7 @@ void draw_inspector_panel(Document& doc, bool* open) {
     const int sel = doc.selected();
     SceneDesc& s = doc.scene_for_edit();
     if (sel < 0 || sel >= static_cast<int>(s.objects.size())) {
-        ImGui::TextDisabled("No object selected (click one in the view or the outline).");
+        note_text("No object selected: click one in the view or the outline.");
         ImGui::End();
         return;
     }

@@ -162,7 +162,7 @@ void draw_material_panel(Document& doc, bool* open) {
     SceneDesc& s = doc.scene_for_edit();
     const int sel = doc.selected();
     if (sel < 0 || sel >= static_cast<int>(s.objects.size())) {
-        ImGui::TextDisabled("No object selected.");
+        note_text("No object selected: click one in the view or the outline.");
         ImGui::End();
         return;
     }
