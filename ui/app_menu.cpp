@@ -91,7 +91,7 @@ void App::draw_menu() {
     }
     RenderStats s = ctrl_.stats();
     ImGui::SameLine(ImGui::GetWindowWidth() - 420);
-    ImGui::TextDisabled("%s%s  %llu spp  %.1f fps", doc_->dirty() ? "* " : "",
+    ImGui::TextDisabled("%s%s  %llu spp  %.1f fps", doc_->dirty() ? "unsaved changes  " : "",
                         s.baking ? "baking..." : (s.paused ? "paused" : (s.finished ? "done" : "rendering")),
                         static_cast<unsigned long long>(s.spp),
                         double(1000.0f / std::max(1e-3f, times_.mean(times_.frame_ms))));
