@@ -148,6 +148,11 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
     const bool have_lights = !scene_.light_sampler().empty();
     int depth = 0;  // scattering events so far: surface bounces and scatterings in media
     int pass_through = 0;
+    // The Bounce debug view keeps only light that scattered exactly `debug_bounce` times.
+    const int only_bounce = settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1;
+    auto add = [&](const Vec3& c, int bounces) {
+        if (only_bounce < 0 || bounces == only_bounce) L += c;
+    };
     const LightStrategy strategy = settings_.light_strategy;
 
     // Russian roulette once the path has some depth (on throughput without the eta scale,
@@ -186,7 +191,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                     ref.p = ray.o + dir * ms.t;
                     float u_choose = sampler.get1d();
                     Vec2 u_light = sampler.get2d();
-                    if (have_lights) L += beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, strategy, counters);
+                    if (have_lights) add(beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, strategy, counters), depth + 1);
                     sampler.get1d();  // the lobe choice of a surface vertex: unused here
                     // Phase sampling is exact, so the weight phase / pdf is 1.
                     const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
@@ -214,7 +219,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
 
         if (!si) {
             // Escaped: background, environment and sun (MIS-weighted against light sampling).
-            L += beta * escaped_radiance(scene_, ray.d, prev_pdf, depth > 0 && !specular_bounce, strategy);
+            add(beta * escaped_radiance(scene_, ray.d, prev_pdf, depth > 0 && !specular_bounce, strategy), depth);
             break;
         }
         const Vec3 wo = -glm::normalize(ray.d);
@@ -233,7 +238,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
         }
         MaterialPoint mp = scene_.eval_material(*si);
         if (mp.unlit) {
-            L += beta * mp.emission;
+            add(beta * mp.emission, depth);
             break;
         }
 
@@ -243,10 +248,10 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             Vec3 le = emission_toward(mp.emission, mat.two_sided_emission, mat.desc.cosine_emission,
                                       si->sp.ng, wo);
             if (si->info->light < 0 || depth == 0 || specular_bounce) {
-                L += beta * le;
+                add(beta * le, depth);
             } else if (le != Vec3(0.0f)) {
                 float pl = light_pdf(scene_, static_cast<uint32_t>(si->info->light), prev_p, si->sp.p, si->sp.ng);
-                L += beta * le * bsdf_hit_weight(strategy, prev_pdf, pl);
+                add(beta * le * bsdf_hit_weight(strategy, prev_pdf, pl), depth);
             }
         }
         if (depth >= settings_.max_bounces) break;
@@ -274,13 +279,13 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                         const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
                         if (max_component(tr) > 0.0f) {
                             float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
-                            L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf);
+                            add(beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf), depth + 1);
                         }
                     } else {
                         float tr = shadow_transmittance(scene_, shadow, 1.0f);
                         if (tr > 0.0f) {
                             float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
-                            L += beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf);
+                            add(beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf), depth + 1);
                         }
                     }
                 }

@@ -193,7 +193,13 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 
     // Background, sun and punctual lights join the area lights (renderer/scene_lighting.h).
     s.lighting_ = bake_lighting(desc, opt.background_override, s.bounds_, s.lights_, s.effects_, diag);
-    s.light_sampler_.build(s, opt.light_selection);
+    // The light tree pays off with many lights but takes seconds to build for hundreds of
+    // thousands of emissive triangles (a glowing scanned mesh): an interactive re-bake would
+    // stall, so such scenes choose by power (measured: docs/lights.md).
+    constexpr size_t kMaxTreeLights = 65536;
+    const LightSelection selection =
+        s.lights_.size() > kMaxTreeLights ? LightSelection::Power : opt.light_selection;
+    s.light_sampler_.build(s, selection);
     return scene;
 }
 

@@ -426,3 +426,32 @@ TEST_CASE("A camera inside a closed fog volume sees through the fog from its fir
     const Vec3 centre = s.pixel(4, 4);
     CHECK(centre.x == Approx(std::exp(-1.0f)).epsilon(0.01));
 }
+
+TEST_CASE("The Bounce debug view splits the image by bounce count: the views sum to the beauty image", "[render][debug]") {
+    SceneDesc d = make_cornell_box();
+    Diagnostics diag;
+    auto scene = RenderScene::bake(d, {}, diag);
+    auto run = [&](DebugView v, int bounce) {
+        RenderSettings rs;
+        rs.width = rs.height = 8;
+        rs.spp = 4;
+        rs.integrator.max_bounces = 3;
+        rs.integrator.debug_view = v;
+        rs.integrator.debug_bounce = bounce;
+        Camera cam(d.cameras[0], 8, 8);
+        RenderSession s(scene, cam, rs);
+        s.run();
+        return s.snapshot();
+    };
+    FilmSnapshot beauty = run(DebugView::Beauty, 0);
+    std::vector<double> sum(beauty.rgb.size(), 0.0);
+    double direct = 0, indirect = 0;
+    for (int b = 0; b <= 3; ++b) {
+        FilmSnapshot s = run(DebugView::Bounce, b);
+        for (size_t i = 0; i < sum.size(); ++i) sum[i] += static_cast<double>(s.rgb[i]);
+        for (float v : s.rgb) (b == 1 ? direct : indirect) += static_cast<double>(v);
+    }
+    for (size_t i = 0; i < sum.size(); ++i) REQUIRE(sum[i] == Approx(static_cast<double>(beauty.rgb[i])).margin(1e-5).epsilon(1e-4));
+    CHECK(direct > 0.0);
+    CHECK(indirect > 0.0);
+}
