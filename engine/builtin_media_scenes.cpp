@@ -1,19 +1,11 @@
 // Built-in scenes that show participating media (docs/media.md).
+#include "engine/builtin_helpers.h"
 #include "engine/builtin_scenes.h"
 #include "engine/mesh_shapes.h"
 
 namespace ptcr {
 
-namespace {
-ObjectDesc shape_object(std::string name, ShapeKind shape, MaterialId mat, const Mat4d& transform) {
-    ObjectDesc o;
-    o.name = std::move(name);
-    o.shape = shape;
-    o.material = mat;
-    o.transform = transform;
-    return o;
-}
-}  // namespace
+using builtin::shape_object;
 
 SceneDesc make_fog_shafts_scene() {
     SceneDesc s;
