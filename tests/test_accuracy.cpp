@@ -11,6 +11,7 @@
 #include "renderer/error_metrics.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
+#include "render_util.h"
 #include "test_util.h"
 
 using namespace ptcr;
@@ -25,9 +26,7 @@ struct Rendered {
 
 Rendered render(const SceneDesc& desc, int w, int h, uint64_t spp, uint64_t seed,
                 LightStrategy strategy = LightStrategy::Mis, bool adaptive = false, BakeOptions bake = {}) {
-    Diagnostics d;
-    auto scene = RenderScene::bake(desc, bake, d);
-    REQUIRE_FALSE(d.has_errors());
+    auto scene = test::bake_clean(desc, bake);
     RenderSettings rs;
     rs.width = w;
     rs.height = h;

@@ -12,6 +12,7 @@
 #include "renderer/punctual.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
+#include "render_util.h"
 
 using namespace ptcr;
 
@@ -19,20 +20,13 @@ namespace {
 
 FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int max_bounces = 16,
                     BakeOptions bake = {}, uint64_t seed = 0) {
-    Diagnostics d;
-    auto scene = RenderScene::bake(desc, bake, d);
-    REQUIRE_FALSE(d.has_errors());
     RenderSettings rs;
     rs.width = w;
     rs.height = h;
     rs.spp = spp;
     rs.seed = seed;
     rs.integrator.max_bounces = max_bounces;
-    Camera cam(desc.cameras.at(0), w, h);
-    RenderSession session(scene, cam, rs);
-    session.run();
-    REQUIRE(session.progress().invalid_samples == 0);
-    return session.snapshot();
+    return test::render_film(test::bake_clean(desc, bake), desc.cameras.at(0), rs);
 }
 
 ImageId constant_image(SceneDesc& s, Vec3 c, int w = 16, int h = 8) {

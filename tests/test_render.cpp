@@ -10,6 +10,7 @@
 #include "renderer/image_io.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
+#include "render_util.h"
 
 using namespace ptcr;
 
@@ -18,9 +19,6 @@ namespace {
 FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
                     BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
                     SamplerKind sampler = SamplerKind::Independent) {
-    Diagnostics d;
-    auto scene = RenderScene::bake(desc, bake, d);
-    REQUIRE_FALSE(d.has_errors());
     RenderSettings rs;
     rs.width = w;
     rs.height = h;
@@ -29,11 +27,7 @@ FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threa
     rs.seed = seed;
     rs.max_pass_spp = max_pass;
     rs.integrator.sampler = sampler;
-    Camera cam(desc.cameras.at(0), w, h);
-    RenderSession session(scene, cam, rs);
-    session.run();
-    REQUIRE(session.progress().invalid_samples == 0);
-    return session.snapshot();
+    return test::render_film(test::bake_clean(desc, bake), desc.cameras.at(0), rs);
 }
 
 }  // namespace

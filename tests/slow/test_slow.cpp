@@ -7,6 +7,7 @@
 #include "engine/mesh_shapes.h"
 #include "renderer/render_scene.h"
 #include "renderer/render_session.h"
+#include "../render_util.h"
 #include "../test_util.h"
 
 using namespace ptcr;
@@ -72,11 +73,7 @@ FilmSnapshot render_builtin(const SceneDesc& d, const std::shared_ptr<const Rend
     rs.spp = spp;
     rs.seed = seed;
     rs.integrator.all_effects_kernel = all_effects;
-    Camera cam(d.cameras.at(0), size, size);
-    RenderSession s(scene, cam, rs);
-    s.run();
-    REQUIRE(s.progress().invalid_samples == 0);
-    return s.snapshot();
+    return test::render_film(scene, d.cameras.at(0), rs);
 }
 }  // namespace
 
