@@ -1,7 +1,5 @@
 #include "renderer/integrator.h"
 
-#include <algorithm>
-#include <vector>
 
 #include "renderer/lights.h"
 #include "renderer/material.h"
@@ -95,37 +93,6 @@ PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings sett
     : scene_(scene), settings_(settings), media_(scene.has_media() || settings.all_effects_kernel),
       camera_media_(scene.fog_medium()) {
     if (media_ && camera_origin) camera_media_ = media_at(scene, *camera_origin);
-}
-
-MediumStack media_at(const RenderScene& scene, const Vec3& p) {
-    // Walk out along a fixed direction: a closed object whose boundary is left before it was
-    // entered contains p. The first such exit is the innermost object.
-    const Vec3 d = glm::normalize(Vec3(0.5377f, 0.8113f, 0.2295f));
-    struct Seen {
-        int32_t material, object;
-        bool entered;
-    };
-    std::vector<Seen> seen;
-    std::vector<std::pair<int32_t, int32_t>> containing;  // (material, medium), innermost first
-    Ray ray{p, d};
-    for (int i = 0; i < 256; ++i) {
-        auto si = scene.intersect(ray);
-        if (!si) break;
-        const int32_t mid = si->info->material;
-        const Material& mat = scene.material(mid);
-        if (mat.is_volumetric() || mat.index_matched) {
-            const bool entering = glm::dot(d, si->sp.ng) < 0.0f;
-            const int32_t obj = si->info->object;
-            auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& s) { return s.object == obj && s.entered; });
-            if (entering) seen.push_back({mid, obj, true});
-            else if (it != seen.end()) seen.erase(it);
-            else containing.emplace_back(mid, mat.interior_medium);
-        }
-        ray = spawn_ray(si->sp, d);
-    }
-    MediumStack stack(scene.fog_medium());
-    for (auto it = containing.rbegin(); it != containing.rend(); ++it) stack.cross(it->first, it->second, true);
-    return stack;
 }
 
 Vec3 PathIntegrator::li(const Ray& camera_ray, Sampler& sampler,

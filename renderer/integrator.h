@@ -46,9 +46,6 @@ struct TraceCounters {
     uint64_t rays = 0;  ///< closest-hit and shadow rays
 };
 
-/// The media a point is in: the global fog and the interiors of the closed objects around it.
-MediumStack media_at(const RenderScene& scene, const Vec3& p);
-
 class PathIntegrator {
 public:
     /// `camera_origin`: where camera rays start, to find the media the camera is inside

@@ -65,6 +65,11 @@ MediaSet bake_media(const SceneDesc& desc, std::vector<Material>& materials, con
 /// interior, leaving it removes that entry (found by material, so overlapping objects of
 /// different materials also unwind correctly). Empty = the fog (or vacuum without fog). Deeper
 /// nesting than kCapacity replaces the innermost entry.
+class MediumStack;
+class RenderScene;
+/// The media a point is in: the global fog and the interiors of the closed objects around it.
+MediumStack media_at(const RenderScene& scene, const Vec3& p);
+
 class MediumStack {
 public:
     static constexpr int kCapacity = 6;
