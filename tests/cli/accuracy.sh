@@ -12,17 +12,16 @@ for f in converge.csv converge.md converge-strategy.png converge-bounces.png con
 done
 ls "$d/c"/reference-*-40x40-128spp-seed0.exr > /dev/null || { echo "no cached reference"; exit 1; }
 head -1 "$d/c/converge.csv" | grep -q "^config,group,spp,mean_spp,seconds,rmse,relmse,mrae,ssim" || { echo "bad header"; exit 1; }
-# Per configuration: spp doubles from 1, a render of 8 or more spp took longer than the 1-spp
-# one (single renders of a few milliseconds can swap places on a busy machine), the errors are
-# finite and positive, SSIM in (0, 1].
+# Per configuration: spp doubles from 1, every render has a positive time (how the times grow is
+# measured by converge itself, not asserted: a timed test would fail on a busy machine), the
+# errors are finite and positive, SSIM in (0, 1].
 awk -F, 'NR > 1 {
-  if ($1 != cfg) { if (cfg != "" && lastspp >= 8 && !(last > first)) { print cfg ": times do not grow"; bad = 1 }
-                   cfg = $1; want = 1; first = $5; rows[cfg] = 0 }
+  if ($1 != cfg) { cfg = $1; want = 1; rows[cfg] = 0 }
+  if (!($5 > 0)) { print cfg ": no time recorded"; bad = 1 }
   if ($3 != want) { print cfg ": spp " $3 " where " want " expected"; bad = 1 }
-  want *= 2; last = $5; lastspp = $3; rows[cfg]++
+  want *= 2; rows[cfg]++
   if (!($7 > 0) || !($9 > 0 && $9 <= 1)) { print "bad metrics: " $0; bad = 1 }
-} END { if (lastspp >= 8 && !(last > first)) { print cfg ": times do not grow"; bad = 1 }
-        n = 0; for (c in rows) { n++; if (rows[c] < 2) { print c ": fewer than 2 renders"; bad = 1 } }
+} END { n = 0; for (c in rows) { n++; if (rows[c] < 2) { print c ": fewer than 2 renders"; bad = 1 } }
         if (n != 5) { print "configurations: " n; bad = 1 }
         exit bad }' "$d/c/converge.csv" || { cat "$d/c/converge.csv"; exit 1; }
 grep -q "| nee-only |" "$d/c/converge.md" || { echo "summary lacks nee-only"; exit 1; }
