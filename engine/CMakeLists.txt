@@ -17,6 +17,12 @@ add_library(ptcr_engine STATIC
   loaders/gltf_scene.cpp
   loaders/obj_loader.cpp
   loaders/native_scene.cpp
+  loaders/native_base64.cpp
+  loaders/native_environment.cpp
+  loaders/native_json.cpp
+  loaders/native_materials.cpp
+  loaders/native_objects.cpp
+  loaders/native_writer.cpp
   loaders/scn_loader.cpp
 )
 target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
