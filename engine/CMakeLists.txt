@@ -16,6 +16,12 @@ add_library(ptcr_engine STATIC
   loaders/gltf_mesh.cpp
   loaders/gltf_scene.cpp
   loaders/obj_loader.cpp
+  loaders/obj_material.cpp
+  loaders/obj_mesh.cpp
+  loaders/obj_mtl.cpp
+  loaders/obj_scan.cpp
+  loaders/obj_text.cpp
+  loaders/obj_textures.cpp
   loaders/native_scene.cpp
   loaders/native_base64.cpp
   loaders/native_environment.cpp
