@@ -148,13 +148,19 @@ void Reader::get(const json& o, const std::string& p, const char* key, std::stri
     if (v->is_string()) out = v->get<std::string>();
     else error(child(p, key), std::string("expected a string, found ") + v->type_name());
 }
+const json* Reader::number_member(const json& o, const std::string& p, const char* key,
+                                  std::string& kp, double& d) {
+    const json* v = member(o, key);
+    if (!v) return nullptr;
+    kp = child(p, key);
+    return number(*v, kp, d) ? v : nullptr;
+}
 void Reader::get_int(const json& o, const std::string& p, const char* key, int& out, int lo,
                      int hi) {
-    const json* v = member(o, key);
-    if (!v) return;
-    std::string kp = child(p, key);
+    std::string kp;
     double d = 0.0;
-    if (!number(*v, kp, d)) return;
+    const json* v = number_member(o, p, key, kp, d);
+    if (!v) return;
     if (d != std::floor(d)) return error(kp, "expected an integer, found " + v->dump());
     if (d < lo || d > hi)
         return error(kp, v->dump() + " is out of range [" + std::to_string(lo) + ", " +
@@ -163,11 +169,10 @@ void Reader::get_int(const json& o, const std::string& p, const char* key, int& 
 }
 void Reader::get_index(const json& o, const std::string& p, const char* key, int& out,
                        size_t count, const char* what) {
-    const json* v = member(o, key);
-    if (!v) return;
-    std::string kp = child(p, key);
+    std::string kp;
     double d = 0.0;
-    if (!number(*v, kp, d)) return;
+    const json* v = number_member(o, p, key, kp, d);
+    if (!v) return;
     if (d != std::floor(d) || d < -1.0 || d >= static_cast<double>(count))
         return error(kp, "index " + v->dump() + " out of range: there " +
                              (count == 1 ? "is 1 " : "are " + std::to_string(count) + " ") +

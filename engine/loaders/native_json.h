@@ -52,9 +52,10 @@ class Reader {
     const std::string& file() const { return file_; }
     Diagnostics& diag() { return diag_; }
 
-    /// Warns about every key of `obj` not in `known` (typos would otherwise pass silently).
-    template <size_t N>
-    void check_keys(const json& obj, const std::string& ptr, const char* const (&known)[N]) {
+    /// Warns about every key of `obj` not in `known`, a range of key names (typos would
+    /// otherwise pass silently).
+    template <class Keys>
+    void check_keys(const json& obj, const std::string& ptr, const Keys& known) {
         for (const auto& [key, value] : obj.items()) {
             bool ok = false;
             for (const char* k : known) ok = ok || key == k;
@@ -120,6 +121,10 @@ class Reader {
     void get_transform(const json& o, const std::string& p, const char* key, Mat4d& out);
 
   private:
+    /// obj[key] as a finite number `d` (`kp` is its path), or null when absent or not one.
+    const json* number_member(const json& o, const std::string& p, const char* key,
+                              std::string& kp, double& d);
+
     std::string file_;
     LineMap lines_;
     Diagnostics& diag_;

@@ -43,11 +43,7 @@ MaterialDesc read_material(Reader& rd, const json& o, const std::string& p, size
         for (const auto& f : kMatSlots) k.push_back(f.key);
         return k;
     }();
-    for (const auto& [key, value] : o.items()) {
-        bool ok = false;
-        for (const char* k : known_list) ok = ok || key == k;
-        if (!ok) rd.warning(child(p, key), "unknown key '" + key + "' (ignored)");
-    }
+    rd.check_keys(o, p, known_list);
     rd.get(o, p, "name", m.name);
     for (const auto& f : kMatFloats) rd.get(o, p, f.key, m.*f.field);
     for (const auto& f : kMatVec3s) rd.get_vec(o, p, f.key, m.*f.field);

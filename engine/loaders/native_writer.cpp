@@ -47,6 +47,15 @@ ojson matrix(const Mat4d& m) {
     return a;
 }
 
+/// How a file the scene refers to is stored: relative to the saved file's folder `dir`
+/// (absolute when it has no relative form, e.g. on another drive), with '/' separators.
+std::string stored_path(const std::string& file, const fs::path& dir) {
+    std::error_code ec;
+    fs::path abs = fs::absolute(fs::path(file), ec).lexically_normal();
+    fs::path rel = abs.lexically_relative(dir);
+    return (rel.empty() ? abs : rel).generic_string();
+}
+
 ojson write_slot(const TextureSlot& s) {
     ojson o;
     o["texture"] = s.texture;
@@ -97,9 +106,7 @@ ojson write_mesh(const MeshDesc& m, const fs::path& dir) {
     std::error_code ec;
     if (!m.source.file.empty() && m.source.index >= 0 && fs::is_regular_file(m.source.file, ec)) {
         // An imported mesh whose model file is still there: refer to it instead of copying it.
-        fs::path abs = fs::absolute(fs::path(m.source.file), ec).lexically_normal();
-        fs::path rel = abs.lexically_relative(dir);
-        o["file"] = (rel.empty() ? abs : rel).generic_string();
+        o["file"] = stored_path(m.source.file, dir);
         if (m.source.scene >= 0) o["scene"] = m.source.scene;
         o["mesh"] = m.source.index;
         return o;
@@ -123,11 +130,8 @@ void png_sink(void* ctx, void* data, int size) {
 ojson write_image(const Image& img, const fs::path& dir, std::string& warnings) {
     ojson o;
     std::error_code ec;
-    fs::path file(img.name);
-    if (!img.name.empty() && fs::is_regular_file(file, ec)) {
-        fs::path abs = fs::absolute(file, ec).lexically_normal();
-        fs::path rel = abs.lexically_relative(dir);
-        o["file"] = (rel.empty() ? abs : rel).generic_string();
+    if (!img.name.empty() && fs::is_regular_file(fs::path(img.name), ec)) {
+        o["file"] = stored_path(img.name, dir);
         return o;
     }
     o["name"] = img.name;
@@ -163,12 +167,7 @@ void write_background_and_sun(ojson& root, const SceneDesc& s, const fs::path& d
     ojson bg;
     bg["kind"] = kBackgroundKinds[static_cast<int>(b.kind)];
     bg["color"] = fvec(b.color);
-    if (b.kind == BackgroundDesc::Kind::Map) {
-        std::error_code ec;
-        fs::path abs = fs::absolute(fs::path(b.path), ec).lexically_normal();
-        fs::path rel = abs.lexically_relative(dir);
-        bg["path"] = (rel.empty() ? abs : rel).generic_string();
-    }
+    if (b.kind == BackgroundDesc::Kind::Map) bg["path"] = stored_path(b.path, dir);
     bg["intensity"] = fnum(b.intensity);
     bg["rotation_deg"] = fnum(b.rotation_deg);
     bg["turbidity"] = fnum(b.turbidity);

@@ -70,12 +70,8 @@ bool MtlReader::operator()(const std::string& name, std::vector<tinyobj::materia
 bool MtlReader::load(const std::string& name, int line,
                      std::vector<tinyobj::material_t>* materials,
                      std::map<std::string, int>* map) {
-    fs::path p = obj_dir_ / fs::path(name);
+    const fs::path p = locate_file(obj_dir_, name);
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-        fs::path alt = obj_dir_ / fs::path(name).filename();  // exported with another tree
-        if (fs::is_regular_file(alt, ec)) p = alt;
-    }
     const std::string key = p.lexically_normal().string();
     if (attempted_.count(key)) return loaded_.count(key) > 0;
     attempted_.insert(key);

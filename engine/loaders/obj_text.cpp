@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <system_error>
 
 namespace ptcr::obj {
 
@@ -57,6 +58,17 @@ bool read_whole_file(const std::string& path, std::string& out) {
     if (!f.open(path)) return false;
     out.assign(f.data(), f.size());
     return true;
+}
+
+std::filesystem::path locate_file(const std::filesystem::path& dir, const std::string& written) {
+    namespace fs = std::filesystem;
+    fs::path p = dir / fs::path(written);
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+        fs::path alt = dir / fs::path(written).filename();
+        if (fs::is_regular_file(alt, ec)) p = alt;
+    }
+    return p;
 }
 
 std::string trimmed(const char* b, const char* e) {

@@ -4,6 +4,7 @@
 // Not part of the engine's API.
 #include <cstddef>
 #include <cstring>
+#include <filesystem>
 #include <streambuf>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ class FileText {
 
 /// Reads a whole (small) file into `out`; false when it cannot be opened or read.
 bool read_whole_file(const std::string& path, std::string& out);
+
+/// The file `written` names relative to `dir`: dir/written when that is a file, else
+/// dir/(its bare file name) when that one is (models are often exported with paths of another
+/// machine's tree), else dir/written.
+std::filesystem::path locate_file(const std::filesystem::path& dir, const std::string& written);
 
 /// An istream source over memory, so tinyobjloader parses without another copy. Reading never
 /// writes to the get area (tinyobjloader does not put characters back), so read-only memory

@@ -168,14 +168,7 @@ void TextureCache::discard(ImageId id) {
 
 std::string TextureCache::resolve(std::string written, const std::string& mtl_file) {
     std::replace(written.begin(), written.end(), '\\', '/');
-    const fs::path dir = fs::path(mtl_file).parent_path();
-    fs::path p = dir / fs::path(written);
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-        fs::path alt = dir / fs::path(written).filename();
-        if (fs::is_regular_file(alt, ec)) p = alt;
-    }
-    return p.lexically_normal().string();
+    return locate_file(fs::path(mtl_file).parent_path(), written).lexically_normal().string();
 }
 
 bool looks_like_normal_map(const Image& img) {
