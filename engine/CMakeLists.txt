@@ -16,6 +16,7 @@ add_library(ptcr_engine STATIC
   loaders/gltf_mesh.cpp
   loaders/gltf_scene.cpp
   loaders/obj_loader.cpp
+  loaders/obj_diagnostics.cpp
   loaders/obj_material.cpp
   loaders/obj_mesh.cpp
   loaders/obj_mtl.cpp

@@ -1,10 +1,11 @@
 #pragma once
 // Internals of the OBJ + MTL importer (engine/loaders/obj_loader.h), shared by obj_loader.cpp
-// (parsing through tinyobjloader, objects per material, diagnostics), obj_text.cpp (file bytes,
+// (parsing through tinyobjloader, objects per material), obj_text.cpp (file bytes,
 // lines, string helpers), obj_scan.cpp (the pre-scan and repair of the OBJ text), obj_mtl.cpp
 // (MTL files), obj_mesh.cpp (attribute checks, vertex welding, generated normals),
-// obj_textures.cpp (images, packed images, textures) and obj_material.cpp (the MTL -> PBR
-// mapping). Not part of the engine's API.
+// obj_textures.cpp (images, packed images, textures), obj_material.cpp (the MTL -> PBR
+// mapping) and obj_diagnostics.cpp (summaries of what was skipped or repaired). Not part of the
+// engine's API.
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -230,5 +231,24 @@ bool looks_like_normal_map(const Image& img);
 /// Converts one tinyobjloader material (the mapping is described at the definition).
 MaterialDesc convert_material(const tinyobj::material_t& tm, const MtlInfo& info,
                               TextureCache& tex, Diagnostics& diag);
+
+// --- Diagnostics (obj_diagnostics.cpp): each a summary, not one message per face ----------
+
+/// tinyobjloader's warnings, summarised (index problems are reported from our own checks).
+/// Returns how many faces it dropped itself (quads with an invalid vertex index).
+size_t report_parser_warnings(const std::string& warn, const std::string& path,
+                              Diagnostics& diag);
+
+/// Attribute values tinyobjloader accepted but that are unusable.
+void report_attribute_problems(const AttribValidity& valid, const ObjScan& scan,
+                               const std::string& path, Diagnostics& diag);
+
+/// What the mesh build skipped or repaired, and the line and point elements ignored. `text` is
+/// the OBJ text, searched for the first out-of-range face only when there is one.
+void report_build_problems(const BuildStats& stats, size_t lines_points, const char* text,
+                           size_t size, const std::string& path, Diagnostics& diag);
+
+/// Why a file gave no objects to render: what was there instead.
+std::string no_faces_reason(const ObjScan& scan, const tinyobj::attrib_t& attrib);
 
 }  // namespace ptcr::obj
