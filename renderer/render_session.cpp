@@ -18,6 +18,20 @@ RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Cam
     settings_.max_pass_spp = std::max(1u, settings_.max_pass_spp);
 }
 
+RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Camera& camera,
+                             RenderSettings settings, Film film)
+    : RenderSession(std::move(scene), camera, settings) {
+    if (film.width() != settings_.width || film.height() != settings_.height) return;
+    film_ = std::move(film);
+    publish(0);
+    spp_done_ = published_.min_spp;
+}
+
+Film RenderSession::take_film() {
+    if (running_.load()) return Film();
+    return std::move(film_);
+}
+
 RenderSession::~RenderSession() {
     cancel();
     wait();
@@ -73,8 +87,13 @@ void RenderSession::publish(uint64_t passes) {
 
 void RenderSession::render_loop() {
     using clock = std::chrono::steady_clock;
-    uint64_t done = 0;
-    uint64_t pass_spp = 1;
+    // A continued film goes on from its samples (adaptive: from its mean count, as passes
+    // count samples per pixel on average), with passes as long as the work done so far.
+    uint64_t done = spp_done_.load();
+    const uint64_t warm_up = std::max<uint64_t>(2, settings_.adaptive.uniform_spp);
+    if (settings_.adaptive.enabled && done >= warm_up)
+        done = std::max(done, static_cast<uint64_t>(std::floor(published_.mean_spp)));
+    uint64_t pass_spp = std::clamp<uint64_t>(done, 1, settings_.max_pass_spp);
     double seconds_per_spp = 0.0;
     const uint64_t target = settings_.spp;
     const double time_limit = settings_.time_limit;
@@ -90,7 +109,6 @@ void RenderSession::render_loop() {
             n = std::max<uint64_t>(1, std::min<uint64_t>(n, static_cast<uint64_t>(std::max(1.0, fit))));
         }
         auto t0 = clock::now();
-        const uint64_t warm_up = std::max<uint64_t>(2, settings_.adaptive.uniform_spp);
         if (settings_.adaptive.enabled && done >= warm_up) {
             // Adaptive: the pass's samples go by the published state (means and variances).
             FilmSnapshot snap = snapshot();
@@ -141,11 +159,15 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end, const std:
             if (cancel_.load(std::memory_order_relaxed)) break;
             for (int x = x0; x < x1; ++x) {
                 const uint64_t pixel_index = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
-                uint64_t s_begin = spp_begin, s_end = spp_end;
-                if (extra) {  // adaptive: continue this pixel's own sample sequence
-                    s_begin = film_.pixel(x, y).count;
+                // Each pixel continues its own sample sequence: after a cancelled pass (a
+                // continued film) some pixels already have the first samples of this one.
+                const uint64_t have = film_.pixel(x, y).count;
+                uint64_t s_begin = std::max(spp_begin, have), s_end = spp_end;
+                if (extra) {  // adaptive
+                    s_begin = have;
                     s_end = s_begin + (*extra)[pixel_index];
                 }
+                s_begin = std::min(s_begin, s_end);
                 for (uint64_t s = s_begin; s < s_end; ++s) {
                     sampler.start(pixel_index, s, 0);
                     Vec2 u_pix = sampler.get2d();

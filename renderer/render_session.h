@@ -2,6 +2,9 @@
 // A progressive render session: passes of growing sample counts over the whole image, run on
 // a worker thread with an OpenMP team. It can be cancelled within milliseconds and publishes a
 // snapshot of the film after every pass, which any thread may copy without racing the workers.
+// A session can continue the film of an earlier one (take_film()): each pixel keeps its samples
+// and goes on with its own sample sequence, so pausing and resuming gives the same image as one
+// uninterrupted session.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -53,6 +56,11 @@ struct RenderProgress {
 class RenderSession {
 public:
     RenderSession(std::shared_ptr<const RenderScene> scene, const Camera& camera, RenderSettings settings);
+    /// Continues `film`, taken from an earlier session of the same scene, camera, seed and
+    /// integrator (a film of another size is ignored: the render starts from zero). Its state
+    /// is published at once; settings.spp and time_limit count from it (spp in total, time anew).
+    RenderSession(std::shared_ptr<const RenderScene> scene, const Camera& camera, RenderSettings settings,
+                  Film film);
     ~RenderSession();
     RenderSession(const RenderSession&) = delete;
     RenderSession& operator=(const RenderSession&) = delete;
@@ -68,6 +76,9 @@ public:
     RenderProgress progress() const;
     std::vector<InvalidSample> invalid_samples() const;
     const RenderSettings& settings() const { return settings_; }
+    /// Moves the film out as the workers left it (only once the session has stopped: after
+    /// wait()). A cancelled pass leaves whole pixels: every pixel holds its samples 0..n-1.
+    Film take_film();
 
     /// Renders synchronously on the calling thread (start + wait).
     void run() { start(); wait(); }

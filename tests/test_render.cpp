@@ -1,6 +1,7 @@
 // Whole-renderer tests on analytic scenes: furnaces, light leaks, determinism, cancellation.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -238,6 +239,58 @@ TEST_CASE("A render session cancels promptly and publishes only whole passes", "
     FilmSnapshot end = session.snapshot();
     REQUIRE(end.passes == p.passes);
     if (mid.width) REQUIRE(mid.passes <= end.passes);
+}
+
+TEST_CASE("A session continuing a stopped session's film gives the uninterrupted image", "[render][session]") {
+    // Finished at a lower count, or cancelled in the middle of a pass (some pixels ahead of
+    // others): each pixel goes on with its own sample sequence, so the result is bit-identical.
+    SceneDesc desc = make_cornell_box();
+    auto scene = test::bake_clean(desc);
+    RenderSettings rs;
+    rs.width = 40;
+    rs.height = 30;
+    rs.spp = 24;
+    rs.threads = 2;
+    rs.tile_size = 4;
+    const Camera cam(desc.cameras[0], rs.width, rs.height);
+    const FilmSnapshot whole = test::render_film(scene, desc.cameras[0], rs);
+
+    RenderSettings part = rs;
+    part.spp = 5;
+    RenderSession first(scene, cam, part);
+    first.run();
+    RenderSession rest(scene, cam, rs, first.take_film());
+    CHECK(rest.snapshot().min_spp == 5);  // the continued state is published at once
+    CHECK(rest.progress().spp_done == 5);
+    rest.run();
+    CHECK(rest.progress().spp_done == 24);
+    CHECK(rest.snapshot().rgb == whole.rgb);
+    CHECK(rest.snapshot().variance == whole.variance);
+
+    for (int delay_us : {0, 300, 3000}) {
+        RenderSettings unlimited = rs;
+        unlimited.spp = 0;
+        unlimited.max_pass_spp = 16;
+        RenderSession a(scene, cam, unlimited);
+        a.start();
+        std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+        a.cancel();
+        a.wait();
+        Film f = a.take_film();
+        REQUIRE(f.width() == rs.width);
+        uint64_t lo = ~uint64_t(0), hi = 0;
+        for (int y = 0; y < f.height(); ++y)
+            for (int x = 0; x < f.width(); ++x) lo = std::min(lo, f.pixel(x, y).count), hi = std::max(hi, f.pixel(x, y).count);
+        INFO("cancelled after " << delay_us << " us with " << lo << " to " << hi << " samples per pixel");
+        if (hi >= rs.spp) continue;  // the machine was fast: nothing to continue
+        RenderSession b(scene, cam, rs, std::move(f));
+        b.run();
+        CHECK(b.snapshot().min_spp == 24);
+        CHECK(b.snapshot().rgb == whole.rgb);
+    }
+    // A film of another size is not continued.
+    RenderSession other(scene, cam, rs, Film(8, 8));
+    CHECK(other.progress().spp_done == 0);
 }
 
 TEST_CASE("Invalid samples are counted, recorded as black and listed for replay", "[render]") {

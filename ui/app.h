@@ -108,6 +108,7 @@ private:
     void panel_stats();
     void panel_camera();
     void panel_display();
+    void panel_denoise();  ///< panels_render.cpp: the Display panel's denoise section
     void panel_help();
     void panel_scene();
     void panel_messages();

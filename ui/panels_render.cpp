@@ -1,9 +1,13 @@
-// Panels: render settings and statistics.
+// Panels: render settings, statistics (with the noise history plot) and the Display panel's
+// denoise section.
 #include <imgui.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
+#include "renderer/error_metrics.h"
 #include "ui/app.h"
 
 namespace ptcr::ui {
@@ -12,6 +16,81 @@ namespace {
 const char* kDebugViews[] = {"Beauty (path traced)", "Shading normal", "UV", "Front / back face",
                              "Depth", "BVH cost (heat map)", "Wireframe", "Albedo", "One bounce only"};
 const char* kSamplers[] = {"Independent (random)", "Sobol (low discrepancy)"};
+const char* kDenoisers[] = {"Off", "A-trous (albedo, normal, depth)", "3x3 median"};
+
+/// "12.3 s", "4 min 5 s", "2.1 h".
+void format_seconds(char* buf, size_t n, double s) {
+    if (!std::isfinite(s)) std::snprintf(buf, n, "never");
+    else if (s < 60.0) std::snprintf(buf, n, "%.1f s", s);
+    else if (s < 3600.0) std::snprintf(buf, n, "%d min %d s", int(s / 60.0), int(std::fmod(s, 60.0)));
+    else std::snprintf(buf, n, "%.1f h", s / 3600.0);
+}
+
+/// Estimated error against time on log-log axes, with the target and the 1/sqrt(t)
+/// extrapolation from the newest point to it.
+void noise_plot(const std::vector<NoiseSample>& hist, double target) {
+    std::vector<ImVec2> pts;  // (log10 t, log10 error)
+    for (const NoiseSample& h : hist)
+        if (h.seconds > 0.0 && h.error > 0.0) pts.emplace_back(float(std::log10(h.seconds)), float(std::log10(h.error)));
+    const float w = std::max(120.0f, ImGui::GetContentRegionAvail().x), ht = 110.0f;
+    const ImVec2 p0 = ImGui::GetCursorScreenPos(), p1(p0.x + w, p0.y + ht);
+    ImGui::InvisibleButton("noise_plot", ImVec2(w, ht));
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(p0, p1, IM_COL32(18, 18, 22, 255));
+    dl->AddRect(p0, p1, IM_COL32(90, 90, 100, 255));
+    if (pts.size() < 2) {
+        dl->AddText(ImVec2(p0.x + 8, p0.y + 8), IM_COL32(160, 160, 160, 255), "noise against time: after 2 passes");
+        return;
+    }
+    float x0 = pts.front().x, x1 = pts.back().x, y0 = pts.front().y, y1 = y0;
+    for (const ImVec2& p : pts) y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    const float lt = target > 0.0 ? float(std::log10(target)) : 0.0f;
+    ImVec2 goal = pts.back();  // where error ∝ 1/sqrt(t) reaches the target
+    if (target > 0.0 && pts.back().y > lt) {
+        goal = ImVec2(std::min(pts.back().x + 2.0f * (pts.back().y - lt), pts.back().x + 3.0f), lt);
+        x1 = goal.x;
+    }
+    if (target > 0.0) y0 = std::min(y0, lt), y1 = std::max(y1, lt);
+    if (x1 - x0 < 0.3f) x1 = x0 + 0.3f;
+    if (y1 - y0 < 0.3f) y0 -= 0.15f, y1 += 0.15f;
+    auto map = [&](ImVec2 p) {
+        return ImVec2(p0.x + 6 + (p.x - x0) / (x1 - x0) * (w - 12), p1.y - 6 - (p.y - y0) / (y1 - y0) * (ht - 12));
+    };
+    char buf[48];
+    // Decade lines with their values.
+    for (int d = int(std::ceil(y0)); d <= int(std::floor(y1)); ++d) {
+        const float y = map(ImVec2(x0, float(d))).y;
+        dl->AddLine(ImVec2(p0.x, y), ImVec2(p1.x, y), IM_COL32(60, 60, 70, 255));
+        std::snprintf(buf, sizeof buf, "%g %%", 100.0 * std::pow(10.0, d));
+        dl->AddText(ImVec2(p0.x + 3, y - 14), IM_COL32(140, 140, 150, 255), buf);
+    }
+    for (int d = int(std::ceil(x0)); d <= int(std::floor(x1)); ++d) {
+        const float x = map(ImVec2(float(d), y0)).x;
+        dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p1.y), IM_COL32(60, 60, 70, 255));
+        std::snprintf(buf, sizeof buf, "%g s", std::pow(10.0, d));
+        dl->AddText(ImVec2(x + 2, p1.y - 16), IM_COL32(140, 140, 150, 255), buf);
+    }
+    if (target > 0.0) {
+        const float y = map(ImVec2(x0, lt)).y;
+        dl->AddLine(ImVec2(p0.x, y), ImVec2(p1.x, y), IM_COL32(255, 170, 40, 200), 1.0f);
+        if (goal.x > pts.back().x) dl->AddLine(map(pts.back()), map(goal), IM_COL32(170, 170, 170, 160), 1.0f);
+    }
+    std::vector<ImVec2> line;
+    for (const ImVec2& p : pts) line.push_back(map(p));
+    dl->AddPolyline(line.data(), int(line.size()), IM_COL32(110, 190, 255, 255), 0, 2.0f);
+    if (ImGui::IsItemHovered()) {
+        // The point nearest to the mouse in time.
+        const float mx = ImGui::GetIO().MousePos.x;
+        size_t best = 0;
+        for (size_t i = 0; i < hist.size(); ++i)
+            if (hist[i].seconds > 0.0 && hist[i].error > 0.0 &&
+                std::fabs(map(ImVec2(float(std::log10(hist[i].seconds)), y0)).x - mx) <
+                    std::fabs(map(ImVec2(float(std::log10(std::max(1e-9, hist[best].seconds))), y0)).x - mx))
+                best = i;
+        format_seconds(buf, sizeof buf, hist[best].seconds);
+        ImGui::SetTooltip("%s, %.0f spp: noise %.2f %%", buf, hist[best].spp, 100.0 * hist[best].error);
+    }
+}
 }  // namespace
 
 void App::panel_render() {
@@ -32,6 +111,14 @@ void App::panel_render() {
     float secs = static_cast<float>(rs_.max_seconds);
     if (ImGui::InputFloat("Max s (0: none)", &secs, 1.0f, 10.0f, "%.0f"))
         rs_.max_seconds = std::max(0.0, static_cast<double>(secs));
+    float noise_pct = static_cast<float>(100.0 * rs_.target_noise);
+    if (ImGui::InputFloat("Stop at noise % (0: off)", &noise_pct, 0.5f, 5.0f, "%.2f"))
+        rs_.target_noise = std::clamp(static_cast<double>(noise_pct), 0.0, 1000.0) / 100.0;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Render until the noise estimate is at most this, or the spp or time limit.\n"
+                          "Changing a limit (or pausing) continues the same image.");
+    ImGui::Checkbox("Adaptive sampling", &rs_.adaptive);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("After 8 uniform spp, spend samples where the relative variance is high.");
     ImGui::SliderInt("Bounces", &rs_.integrator.max_bounces, 0, 64);
     int sampler = static_cast<int>(rs_.integrator.sampler);
     if (ImGui::Combo("Sampler", &sampler, kSamplers, IM_ARRAYSIZE(kSamplers)))
@@ -70,15 +157,65 @@ void App::panel_stats() {
     ImGui::Text("%llu spp, %llu passes", static_cast<unsigned long long>(s.spp), static_cast<unsigned long long>(s.passes));
     ImGui::Text("%.2f Mrays/s", s.mrays_per_s);
     ImGui::Text("Elapsed %.1f s", s.seconds);
+    // The noise estimate and what the target costs: error ∝ 1/sqrt(time).
     ImGui::Text("Noise (rel. std. error) %.2f %%", 100.0 * s.relative_error);
+    if (rs_.target_noise > 0.0 && s.relative_error > 0.0 && s.spp >= 2) {
+        char more[32], total[32];
+        const double rest = predicted_seconds_to_noise(s.relative_error, rs_.target_noise, s.seconds);
+        if (rest <= 0.0) {
+            ImGui::SameLine();
+            ImGui::TextColored(ImVec4(0.5f, 1, 0.5f, 1), "target %.2g %% reached", 100.0 * rs_.target_noise);
+        } else {
+            format_seconds(more, sizeof more, rest);
+            format_seconds(total, sizeof total, s.seconds + rest);
+            ImGui::Text("  to %.2g %%: ~%s more (%s in all)", 100.0 * rs_.target_noise, more, total);
+        }
+    } else if (s.relative_error > 0.0 && s.seconds > 0.0) {
+        // Without a target: what one more digit costs.
+        char more[32];
+        format_seconds(more, sizeof more, s.seconds * 99.0);
+        ImGui::TextDisabled("  10x less noise: ~%s more", more);
+    }
+    noise_plot(ctrl_.noise_history(), rs_.target_noise);
+    if (s.denoised_spp > 0)
+        ImGui::Text("Shown: denoised at %llu spp (%.0f ms)", static_cast<unsigned long long>(s.denoised_spp), 1e3 * s.denoise_seconds);
+    else
+        ImGui::Text("Shown: raw%s", s.denoising ? " (denoising...)" : "");
     if (s.invalid_samples) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Invalid samples: %llu", static_cast<unsigned long long>(s.invalid_samples));
     else ImGui::Text("Invalid samples: 0");
     ImGui::Text("First image after a change: %.1f ms", s.first_image_ms);
     ImGui::Text("Last bake %.2f s%s", s.last_bake_seconds, s.baking ? "  (baking now)" : "");
-    ImGui::Text("State: %s", s.baking ? "baking" : s.paused ? "paused" : s.finished ? "finished" : s.rendering ? "rendering" : "starting the next stage");
+    if (s.finished && !s.paused)
+        ImGui::Text("State: finished (%s)", stop_reason_name(s.stop_reason));
+    else
+        ImGui::Text("State: %s", s.baking ? "baking" : s.paused ? "paused" : s.rendering ? "rendering" : "starting the next stage");
     if (auto scene = ctrl_.baked_scene())
         ImGui::Text("%zu triangles, %zu spheres, %zu lights", scene->triangle_count(), scene->sphere_count(), scene->lights().size());
     ImGui::End();
+}
+
+// The Display panel's denoise section: applies to the accumulated image, never restarts it.
+void App::panel_denoise() {
+    ViewDenoiseSettings d = ctrl_.denoise_settings();
+    int mode = static_cast<int>(d.mode);
+    if (ImGui::Combo("Denoise", &mode, kDenoisers, IM_ARRAYSIZE(kDenoisers))) d.mode = static_cast<DenoiseMode>(mode);
+    DenoiseSettings& p = d.params;
+    if (d.mode == DenoiseMode::ATrous) {
+        ImGui::SliderInt("Iterations", &p.iterations, 1, 8);
+        ImGui::SliderFloat("Colour weight", &p.sigma_color, 0.25f, 32.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Luminance differences of this many standard errors are smoothed.");
+        ImGui::SliderFloat("Normal weight", &p.sigma_normal, 1.0f, 256.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
+        ImGui::SliderFloat("Depth weight", &p.sigma_depth, 0.05f, 20.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    }
+    if (d.mode != DenoiseMode::Off) ImGui::SliderFloat("Strength", &p.strength, 0.0f, 1.0f, "%.2f");
+    ctrl_.set_denoise(d);
+    if (d.mode != DenoiseMode::Off) {
+        const RenderStats s = ctrl_.stats();
+        if (rs_.integrator.debug_view != DebugView::Beauty) ImGui::TextDisabled("Debug views are shown raw.");
+        else if (s.denoised_spp > 0) ImGui::TextDisabled("Denoised at %llu spp (at 1, 2, 4... spp and when done).",
+                                                         static_cast<unsigned long long>(s.denoised_spp));
+        else ImGui::TextDisabled("Denoising...");
+    }
 }
 
 }  // namespace ptcr::ui

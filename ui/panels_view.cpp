@@ -64,7 +64,7 @@ void App::panel_display() {
     if (ImGui::Combo("Tone mapping", &tm, kToneMaps, IM_ARRAYSIZE(kToneMaps))) disp_.tonemap = static_cast<ToneMap>(tm);
     ImGui::Checkbox("Dither", &disp_.dither);
     ImGui::TextDisabled("Display changes never restart rendering.");
-    ImGui::TextDisabled("Denoising: not yet.");
+    panel_denoise();
     ImGui::PopItemWidth();
     ImGui::End();
 }

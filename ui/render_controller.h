@@ -5,6 +5,13 @@
 // running session, renders a low-resolution preview at once, then refines at full resolution.
 // The UI thread only posts requests and picks up finished snapshots: it never waits for a
 // bake or a render pass.
+//
+// Changes that leave the image's content alone (pause, the spp, time and noise limits, samples
+// per pass, threads) continue the same accumulation instead of restarting it. Each completed
+// full-resolution pass adds a point (time, spp, noise estimate) to the noise history. With
+// denoising on, a denoise worker filters the accumulated image on a doubling spp schedule and
+// when the render stops, and again whenever the denoise settings change; the denoised snapshot
+// is then the one displayed.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -20,17 +27,21 @@
 #include "renderer/film.h"
 #include "renderer/integrator.h"
 #include "renderer/render_scene.h"
+#include "ui/denoise_worker.h"
 
 namespace ptcr::ui {
 
-/// What the render panel edits. Changing any of these restarts rendering (use_bvh re-bakes).
+/// What the render panel edits. Changing the integrator, seed, BVH use (re-bakes) or adaptive
+/// sampling restarts rendering; the limits, samples per pass and threads continue it.
 struct ViewRenderSettings {
     uint32_t max_pass_spp = 16;   ///< samples per pass (passes grow 1, 2, 4... up to this)
     uint64_t max_spp = 0;         ///< stop at this many samples per pixel; 0 = no limit
-    double max_seconds = 0.0;     ///< stop after this long; 0 = no limit
+    double max_seconds = 0.0;     ///< stop after this long (rendering time); 0 = no limit
+    double target_noise = 0.0;    ///< stop once relative_standard_error <= this (0.01 = 1 %); 0 = off
     int threads = 0;              ///< 0 = all cores
     IntegratorSettings integrator;
     bool use_bvh = true;
+    bool adaptive = false;        ///< adaptive sampling (renderer/adaptive.h)
     uint64_t seed = 0;
     int preview_divisor = 8;      ///< the first preview renders at 1/N resolution, then 1/(N/4)...
     uint64_t preview_spp = 2;     ///< samples per pixel of the first preview
@@ -44,6 +55,18 @@ struct DisplayImage {
     bool preview = false;         ///< a low-resolution preview stage
     uint64_t scene_version = 0;   ///< the scene version it shows
     uint64_t request = 0;         ///< request() serial it was rendered for
+    bool denoised = false;        ///< the denoised snapshot of the accumulated image
+};
+
+/// Why the last full-resolution render stopped.
+enum class StopReason { None, SppLimit, TimeLimit, NoiseTarget, Paused };
+const char* stop_reason_name(StopReason r);
+
+/// One point of the noise history: after a completed full-resolution pass.
+struct NoiseSample {
+    double seconds = 0.0;  ///< rendering time of the accumulation so far
+    double spp = 0.0;      ///< mean samples per pixel
+    double error = 0.0;    ///< relative_standard_error of the image after the pass
 };
 
 struct RenderStats {
@@ -52,16 +75,23 @@ struct RenderStats {
     double seconds = 0.0;          ///< elapsed time of the full-resolution stage
     double mrays_per_s = 0.0;
     uint64_t invalid_samples = 0;
-    double relative_error = 0.0;   ///< RMS standard error of the mean / mean luminance
+    double relative_error = 0.0;   ///< relative_standard_error of the newest raw image
     double first_image_ms = 0.0;   ///< from the last restart to the first image shown
     double last_bake_seconds = 0.0;
     bool baking = false;
     bool rendering = false;        ///< a session is running
     bool finished = false;         ///< reached its spp or time limit
     bool paused = false;
+    StopReason stop_reason = StopReason::None;
     int width = 0, height = 0;     ///< full-resolution size
-    uint64_t restarts = 0;
+    uint64_t restarts = 0;         ///< renders started from zero (continuing one is not a restart)
+    uint64_t continues = 0;        ///< renders continued from the accumulated image
     uint64_t bakes = 0;
+    uint64_t denoised_spp = 0;     ///< spp of the denoised image shown; 0 = the raw image is shown
+    uint64_t denoise_runs = 0;
+    double denoise_seconds = 0.0;  ///< the last denoise (the filter)
+    double aov_seconds = 0.0;      ///< the last AOV render (guides of the à-trous filter)
+    bool denoising = false;        ///< a denoise job is queued or running
 };
 
 class RenderController {
@@ -77,13 +107,20 @@ public:
     void set_camera(const CameraDesc& camera);
     void set_resolution(int width, int height);
     void set_settings(const ViewRenderSettings& settings);
-    /// Pausing cancels the session and keeps its image; resuming starts the render again.
+    /// Pausing cancels the session and keeps its image and accumulation; resuming continues it.
     void set_paused(bool paused);
+    /// Denoising of the displayed image; never restarts rendering.
+    void set_denoise(const ViewDenoiseSettings& settings);
+    ViewDenoiseSettings denoise_settings() const;
 
     DisplayImage image() const;
     /// Serial of the latest request (every set_* call that changed something bumps it).
     uint64_t request() const;
     RenderStats stats() const;
+    /// (time, spp, noise) after each completed full-resolution pass since the last restart,
+    /// oldest first (thinned to at most kMaxHistory points, keeping the newest).
+    std::vector<NoiseSample> noise_history() const;
+    static constexpr size_t kMaxHistory = 512;
     /// The most recently baked scene (for picking), and the version it was baked from.
     std::shared_ptr<const RenderScene> baked_scene(uint64_t* version = nullptr) const;
     /// True while a posted scene version has not been baked yet.
@@ -102,10 +139,11 @@ private:
         int width = 0, height = 0;
         ViewRenderSettings settings;
         bool paused = false;
-        uint64_t serial = 0;  ///< bumped on every change
+        uint64_t serial = 0;   ///< bumped on every change
+        uint64_t content = 0;  ///< bumped on changes of what the image shows (not limits, pause)
     };
 
-    void post(const std::function<void(Request&)>& change);
+    void post(const std::function<void(Request&)>& change, bool content = true);
     void worker_loop();
 
     mutable std::mutex mutex_;
@@ -119,13 +157,18 @@ private:
     std::shared_ptr<const RenderScene> baked_;
     uint64_t baked_version_ = 0;
     Diagnostics bake_diag_;
+    std::vector<NoiseSample> history_;
     bool idle_ = false;
+    ViewDenoiseSettings denoise_;
+    uint64_t denoise_serial_ = 0;
 
     int worker_nice_ = 0;
     std::thread thread_;
 };
 
-/// Relative standard error of a film: sqrt(mean variance of the mean) / mean luminance.
+/// The viewer's noise estimate of a film: estimate_noise(film).rel_noise (renderer/
+/// error_metrics.h), the RMS over pixels of each pixel's standard error relative to its
+/// luminance, sqrt(mean(var / (lum² + 0.01))): the same figure as `ptcr render --noise-target`.
 double relative_standard_error(const FilmSnapshot& film);
 
 }  // namespace ptcr::ui

@@ -9,6 +9,7 @@
 #include "engine/builtin_scenes.h"
 #include "engine/mesh_shapes.h"
 #include "ui/camera_controller.h"
+#include "renderer/error_metrics.h"
 #include "ui/render_controller.h"
 
 using namespace ptcr;
@@ -201,11 +202,10 @@ TEST_CASE("Relative standard error of a film follows the per-pixel variance", "[
     f.width = 4;
     f.height = 1;
     f.rgb.assign(12, 0.5f);
-    f.variance.assign(4, 0.01f);  // std error 0.1 on a mean luminance of 0.5
-    CHECK(relative_standard_error(f) == Approx(0.2).epsilon(1e-5));
+    f.variance.assign(4, 0.01f);  // std error 0.1 on a luminance of 0.5: about 20 %
+    CHECK(relative_standard_error(f) == Approx(std::sqrt(0.01 / (0.25 + kRelMseEpsilon))).epsilon(1e-5));
+    f.variance = {0.04f, 0.0f, 0.0f, 0.0f};  // the RMS over pixels: sqrt(mean)
+    CHECK(relative_standard_error(f) == Approx(std::sqrt(0.04 / (0.25 + kRelMseEpsilon) / 4.0)).epsilon(1e-5));
     f.variance.assign(4, 0.0f);
     CHECK(relative_standard_error(f) == 0.0);
-    f.rgb.assign(12, 0.0f);
-    f.variance.assign(4, 1.0f);
-    CHECK(relative_standard_error(f) == 0.0);  // black image: undefined, reported as 0
 }

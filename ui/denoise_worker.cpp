@@ -1,0 +1,112 @@
+#include "ui/denoise_worker.h"
+
+#include <chrono>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include "renderer/camera.h"
+
+namespace ptcr::ui {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+bool ViewDenoiseSettings::operator==(const ViewDenoiseSettings& o) const {
+    const DenoiseSettings &a = params, &b = o.params;
+    return mode == o.mode && a.iterations == b.iterations && a.sigma_color == b.sigma_color &&
+           a.sigma_normal == b.sigma_normal && a.sigma_depth == b.sigma_depth && a.strength == b.strength &&
+           a.median == b.median && a.demodulate == b.demodulate;
+}
+
+std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs, const ViewDenoiseSettings& s) {
+    switch (s.mode) {
+    case DenoiseMode::Off: return film.rgb;
+    case DenoiseMode::Median: return median_3x3(film.rgb, film.width, film.height, s.params.strength);
+    case DenoiseMode::ATrous: return denoise(film, aovs, s.params);
+    }
+    return film.rgb;
+}
+
+DenoiseWorker::DenoiseWorker(int worker_nice) : worker_nice_(worker_nice) {
+    thread_ = std::thread([this] { loop(); });
+}
+
+DenoiseWorker::~DenoiseWorker() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+void DenoiseWorker::submit(DenoiseJob job) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_ = std::move(job);
+    }
+    wake_.notify_all();
+}
+
+void DenoiseWorker::clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.reset();
+    result_.reset();
+}
+
+std::optional<DenoiseResult> DenoiseWorker::take_result() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::optional<DenoiseResult> r = std::move(result_);
+    result_.reset();
+    return r;
+}
+
+bool DenoiseWorker::busy() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pending_.has_value() || running_job_ || result_.has_value();
+}
+
+void DenoiseWorker::loop() {
+    if (worker_nice_ > 0)
+        static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_));
+    for (;;) {
+        DenoiseJob job;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            wake_.wait(lock, [&] { return quit_ || pending_.has_value(); });
+            if (quit_) return;
+            job = std::move(*pending_);
+            pending_.reset();
+            running_job_ = true;
+        }
+        DenoiseResult r;
+        r.tag = job.tag;
+        if (job.film && job.film->width > 0 && job.film->height > 0) {
+            const FilmSnapshot& in = *job.film;
+            // The guides: once per scene, camera and resolution (only the à-trous filter uses them).
+            if (job.settings.mode == DenoiseMode::ATrous && job.scene &&
+                (!have_aovs_ || aov_key_ != job.aov_key || aovs_.width != in.width || aovs_.height != in.height)) {
+                const auto t0 = Clock::now();
+                aovs_ = render_aovs(*job.scene, Camera(job.camera, in.width, in.height), kAovSpp, job.seed, job.threads);
+                aov_key_ = job.aov_key;
+                have_aovs_ = true;
+                r.aov_seconds = seconds_since(t0);
+            }
+            const auto t0 = Clock::now();
+            auto out = std::make_shared<FilmSnapshot>(in);
+            out->rgb = denoise_image(in, aovs_, job.settings);
+            r.seconds = seconds_since(t0);
+            r.spp = in.min_spp;
+            r.film = std::move(out);
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_job_ = false;
+        if (r.film) result_ = std::move(r);
+    }
+}
+
+}  // namespace ptcr::ui

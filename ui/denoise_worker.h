@@ -1,0 +1,90 @@
+#pragma once
+// Denoising for the viewer, off the UI thread and off the render controller's loop: a worker
+// thread that takes the newest job (a film snapshot and the denoise settings), renders the
+// albedo, normal and depth AOVs that guide the à-trous filter once per scene, camera and
+// resolution (the job's `aov_key`), and publishes the denoised snapshot. GL-free.
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "engine/scene_desc.h"
+#include "renderer/aov.h"
+#include "renderer/denoise.h"
+#include "renderer/film.h"
+#include "renderer/render_scene.h"
+
+namespace ptcr::ui {
+
+enum class DenoiseMode { Off, ATrous, Median };
+
+/// What the Display panel edits. Changing it never restarts rendering.
+struct ViewDenoiseSettings {
+    DenoiseMode mode = DenoiseMode::Off;
+    /// À-trous: iterations, sigma_color, sigma_normal, sigma_depth, strength. Median: strength
+    /// is the blend of the 3x3 median. `median` and `demodulate` are used as they are.
+    DenoiseSettings params;
+    bool operator==(const ViewDenoiseSettings& o) const;
+};
+
+struct DenoiseJob {
+    std::shared_ptr<const FilmSnapshot> film;   ///< the raw image to denoise
+    std::shared_ptr<const RenderScene> scene;   ///< for the AOVs
+    CameraDesc camera;
+    uint64_t aov_key = 0;  ///< the AOVs are rendered again only when this changes
+    uint64_t seed = 0;
+    int threads = 0;
+    ViewDenoiseSettings settings;
+    uint64_t tag = 0;      ///< returned with the result (the controller's render identity)
+};
+
+struct DenoiseResult {
+    std::shared_ptr<const FilmSnapshot> film;  ///< the raw snapshot with denoised rgb
+    uint64_t tag = 0;
+    uint64_t spp = 0;            ///< min_spp of the input
+    double seconds = 0.0;        ///< the filter's time
+    double aov_seconds = 0.0;    ///< time spent on AOVs for this job (0 when reused)
+};
+
+/// The denoised image of `film` with the settings (mode Off: the input).
+std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs, const ViewDenoiseSettings& s);
+
+class DenoiseWorker {
+public:
+    static constexpr int kAovSpp = 8;  ///< jittered samples per pixel of the guides
+
+    /// `worker_nice` > 0 lowers the thread's priority (Linux nice), like the render workers.
+    explicit DenoiseWorker(int worker_nice = 0);
+    ~DenoiseWorker();
+    DenoiseWorker(const DenoiseWorker&) = delete;
+    DenoiseWorker& operator=(const DenoiseWorker&) = delete;
+
+    /// Queues a job, replacing one that has not started.
+    void submit(DenoiseJob job);
+    /// Drops a queued job and any result not taken yet (a running job's result still comes).
+    void clear();
+    /// The newest finished result, once.
+    std::optional<DenoiseResult> take_result();
+    /// A job is queued or running, or its result has not been taken yet.
+    bool busy() const;
+
+private:
+    void loop();
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::optional<DenoiseJob> pending_;
+    std::optional<DenoiseResult> result_;
+    bool running_job_ = false;
+    bool quit_ = false;
+    int worker_nice_ = 0;
+    // Worker-only state: the cached guides.
+    AovImages aovs_;
+    uint64_t aov_key_ = 0;
+    bool have_aovs_ = false;
+    std::thread thread_;
+};
+
+}  // namespace ptcr::ui
