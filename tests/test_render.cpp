@@ -247,8 +247,8 @@ TEST_CASE("A session continuing a stopped session's film gives the uninterrupted
     SceneDesc desc = make_cornell_box();
     auto scene = test::bake_clean(desc);
     RenderSettings rs;
-    rs.width = 40;
-    rs.height = 30;
+    rs.width = 80;
+    rs.height = 60;
     rs.spp = 24;
     rs.threads = 2;
     rs.tile_size = 4;
@@ -267,7 +267,8 @@ TEST_CASE("A session continuing a stopped session's film gives the uninterrupted
     CHECK(rest.snapshot().rgb == whole.rgb);
     CHECK(rest.snapshot().variance == whole.variance);
 
-    for (int delay_us : {0, 300, 3000}) {
+    int partial = 0;  // cancels that left some pixels ahead of others
+    for (int delay_us : {0, 2000, 15000, 40000}) {
         RenderSettings unlimited = rs;
         unlimited.spp = 0;
         unlimited.max_pass_spp = 16;
@@ -283,11 +284,13 @@ TEST_CASE("A session continuing a stopped session's film gives the uninterrupted
             for (int x = 0; x < f.width(); ++x) lo = std::min(lo, f.pixel(x, y).count), hi = std::max(hi, f.pixel(x, y).count);
         INFO("cancelled after " << delay_us << " us with " << lo << " to " << hi << " samples per pixel");
         if (hi >= rs.spp) continue;  // the machine was fast: nothing to continue
+        partial += lo < hi;
         RenderSession b(scene, cam, rs, std::move(f));
         b.run();
         CHECK(b.snapshot().min_spp == 24);
         CHECK(b.snapshot().rgb == whole.rgb);
     }
+    WARN(partial << " of 4 cancels stopped in the middle of a pass");
     // A film of another size is not continued.
     RenderSession other(scene, cam, rs, Film(8, 8));
     CHECK(other.progress().spp_done == 0);

@@ -118,7 +118,8 @@ public:
     uint64_t request() const;
     RenderStats stats() const;
     /// (time, spp, noise) after each completed full-resolution pass since the last restart,
-    /// oldest first (thinned to at most kMaxHistory points, keeping the newest).
+    /// oldest first (passes shorter than the worker's 5 ms poll may share a point; thinned to
+    /// at most kMaxHistory points, keeping the newest).
     std::vector<NoiseSample> noise_history() const;
     static constexpr size_t kMaxHistory = 512;
     /// The most recently baked scene (for picking), and the version it was baked from.

@@ -126,7 +126,7 @@ TEST_CASE("A noise target stops the render at the first pass that reaches it", "
     s.max_spp = 0;
     s.max_seconds = 60.0;  // only a safety net
     s.max_pass_spp = 2;
-    s.target_noise = 0.2;
+    s.target_noise = 0.07;
     start(rc, s, 32, 24);
     REQUIRE(wait_for([&] { return done(rc); }));
     const RenderStats st = rc.stats();
@@ -139,11 +139,12 @@ TEST_CASE("A noise target stops the render at the first pass that reaches it", "
     CHECK(err <= s.target_noise);
     CHECK(st.relative_error == err);
 
-    // The history: one point per full-resolution pass, in time and spp order; its last point
-    // is the shown image's estimate, the one before was still above the target.
+    // The history: a point per full-resolution pass the controller saw (passes shorter than
+    // its 5 ms poll can be merged), in time and spp order; its last point is the shown image's
+    // estimate, the one before was still above the target.
     const std::vector<NoiseSample> hist = rc.noise_history();
     REQUIRE(hist.size() >= 2);
-    CHECK(hist.size() == st.passes);
+    CHECK(hist.size() <= st.passes);
     for (size_t i = 1; i < hist.size(); ++i) {
         CHECK(hist[i].seconds >= hist[i - 1].seconds);
         CHECK(hist[i].spp > hist[i - 1].spp);
@@ -156,6 +157,7 @@ TEST_CASE("A noise target stops the render at the first pass that reaches it", "
     while (hist[k].spp < 4) ++k;
     REQUIRE(k + 1 < hist.size());
     const NoiseSample& first = hist[k];
+    INFO("from " << first.error << " at " << first.spp << " spp to " << hist.back().error << " at " << hist.back().spp);
     const double predicted = first.error * std::sqrt(first.spp / hist.back().spp);
     CHECK(hist.back().error == Approx(predicted).epsilon(0.5));
 }
