@@ -32,7 +32,7 @@ void noise_plot(const std::vector<NoiseSample>& hist, double target) {
     std::vector<ImVec2> pts;  // (log10 t, log10 error)
     for (const NoiseSample& h : hist)
         if (h.seconds > 0.0 && h.error > 0.0) pts.emplace_back(float(std::log10(h.seconds)), float(std::log10(h.error)));
-    const float w = std::max(120.0f, ImGui::GetContentRegionAvail().x), ht = 110.0f;
+    const float w = std::max(120.0f, ImGui::GetContentRegionAvail().x), ht = 96.0f;
     const ImVec2 p0 = ImGui::GetCursorScreenPos(), p1(p0.x + w, p0.y + ht);
     ImGui::InvisibleButton("noise_plot", ImVec2(w, ht));
     ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -103,6 +103,9 @@ void App::panel_render() {
     }
     ImGui::PushItemWidth(150);
     ImGui::Checkbox("Pause (P)", &paused_);
+    ImGui::SameLine(160);
+    ImGui::Checkbox("Adaptive sampling", &rs_.adaptive);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("After 8 uniform spp, spend samples where the relative variance is high.");
     int pass = static_cast<int>(rs_.max_pass_spp);
     if (ImGui::SliderInt("Samples / pass", &pass, 1, 256, "%d", ImGuiSliderFlags_Logarithmic))
         rs_.max_pass_spp = static_cast<uint32_t>(std::max(1, pass));
@@ -112,13 +115,11 @@ void App::panel_render() {
     if (ImGui::InputFloat("Max s (0: none)", &secs, 1.0f, 10.0f, "%.0f"))
         rs_.max_seconds = std::max(0.0, static_cast<double>(secs));
     float noise_pct = static_cast<float>(100.0 * rs_.target_noise);
-    if (ImGui::InputFloat("Stop at noise % (0: off)", &noise_pct, 0.5f, 5.0f, "%.2f"))
+    if (ImGui::InputFloat("Stop at noise %", &noise_pct, 0.5f, 5.0f, "%.2f"))
         rs_.target_noise = std::clamp(static_cast<double>(noise_pct), 0.0, 1000.0) / 100.0;
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Render until the noise estimate is at most this, or the spp or time limit.\n"
+        ImGui::SetTooltip("0: off. Render until the noise estimate is at most this, or the spp or time limit.\n"
                           "Changing a limit (or pausing) continues the same image.");
-    ImGui::Checkbox("Adaptive sampling", &rs_.adaptive);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("After 8 uniform spp, spend samples where the relative variance is high.");
     ImGui::SliderInt("Bounces", &rs_.integrator.max_bounces, 0, 64);
     int sampler = static_cast<int>(rs_.integrator.sampler);
     if (ImGui::Combo("Sampler", &sampler, kSamplers, IM_ARRAYSIZE(kSamplers)))
@@ -127,6 +128,11 @@ void App::panel_render() {
     if (ImGui::Combo("View", &view, kDebugViews, IM_ARRAYSIZE(kDebugViews)))
         rs_.integrator.debug_view = static_cast<DebugView>(view);
     if (rs_.integrator.debug_view == DebugView::Bounce) ImGui::SliderInt("Bounce", &rs_.integrator.debug_bounce, 0, 16);
+    if (!ImGui::CollapsingHeader("Threads, resolution, seed, BVH")) {
+        ImGui::PopItemWidth();
+        ImGui::End();
+        return;
+    }
     ImGui::SliderInt("Threads (0: all)", &rs_.threads, 0, 64);
     ImGui::SliderFloat("Resolution scale", &resolution_scale_, 0.1f, 2.0f, "%.2f");
     ImGui::SliderInt("Frame-rate cap", &fps_cap_, 0, 240, fps_cap_ == 0 ? "none" : "%d fps");
@@ -142,53 +148,61 @@ void App::panel_render() {
 
 void App::panel_stats() {
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 530), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, io.DisplaySize.y - 296), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 286), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Statistics", &panels_.stats)) {
         ImGui::End();
         return;
     }
     RenderStats s = ctrl_.stats();
     const float frame = times_.mean(times_.frame_ms), work = times_.mean(times_.work_ms);
-    ImGui::Text("UI: %.1f fps, frame %.2f ms", double(frame > 0 ? 1000.0f / frame : 0.0f), double(frame));
-    ImGui::Text("UI work %.2f ms (max %.2f ms)", double(work), double(times_.max(times_.work_ms)));
+    ImGui::Text("UI %.0f fps, %.1f ms (work %.1f, max %.0f)", double(frame > 0 ? 1000.0f / frame : 0.0f),
+                double(frame), double(work), double(times_.max(times_.work_ms)));
     ImGui::Separator();
-    ImGui::Text("Image %d x %d%s", s.width, s.height, shown_preview_ ? "  (preview)" : "");
-    ImGui::Text("%llu spp, %llu passes", static_cast<unsigned long long>(s.spp), static_cast<unsigned long long>(s.passes));
-    ImGui::Text("%.2f Mrays/s", s.mrays_per_s);
-    ImGui::Text("Elapsed %.1f s", s.seconds);
+    ImGui::Text("%d x %d%s: %llu spp, %llu passes", s.width, s.height, shown_preview_ ? " (preview)" : "",
+                static_cast<unsigned long long>(s.spp), static_cast<unsigned long long>(s.passes));
+    ImGui::Text("%.2f Mrays/s, elapsed %.1f s,", s.mrays_per_s, s.seconds);
+    ImGui::SameLine();
+    if (s.invalid_samples)
+        ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%llu invalid", static_cast<unsigned long long>(s.invalid_samples));
+    else
+        ImGui::Text("0 invalid");
     // The noise estimate and what the target costs: error ∝ 1/sqrt(time).
-    ImGui::Text("Noise (rel. std. error) %.2f %%", 100.0 * s.relative_error);
+    if (s.relative_error > 0.0) ImGui::Text("Noise %.2f %%", 100.0 * s.relative_error);
+    else ImGui::Text("Noise: after 2 spp");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Relative standard error from the film's per-pixel variance, RMS over pixels\n"
+                          "(as ptcr render --noise-target). It falls as 1/sqrt(time).");
+    ImGui::SameLine();
+    char more[32], total[32];
     if (rs_.target_noise > 0.0 && s.relative_error > 0.0 && s.spp >= 2) {
-        char more[32], total[32];
         const double rest = predicted_seconds_to_noise(s.relative_error, rs_.target_noise, s.seconds);
         if (rest <= 0.0) {
-            ImGui::SameLine();
-            ImGui::TextColored(ImVec4(0.5f, 1, 0.5f, 1), "target %.2g %% reached", 100.0 * rs_.target_noise);
+            ImGui::TextColored(ImVec4(0.5f, 1, 0.5f, 1), " target %.3g %% reached", 100.0 * rs_.target_noise);
         } else {
             format_seconds(more, sizeof more, rest);
             format_seconds(total, sizeof total, s.seconds + rest);
-            ImGui::Text("  to %.2g %%: ~%s more (%s in all)", 100.0 * rs_.target_noise, more, total);
+            ImGui::Text(" %.3g %%: ~%s more", 100.0 * rs_.target_noise, more);
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("Predicted time to the target: ~%s in all, %s more.", total, more);
         }
     } else if (s.relative_error > 0.0 && s.seconds > 0.0) {
-        // Without a target: what one more digit costs.
-        char more[32];
-        format_seconds(more, sizeof more, s.seconds * 99.0);
-        ImGui::TextDisabled("  10x less noise: ~%s more", more);
+        // Without a target: what one more digit costs (100x the time).
+        format_seconds(more, sizeof more, s.seconds * 100.0);
+        ImGui::TextDisabled(" 10x less: ~%s", more);
+    } else {
+        ImGui::NewLine();
     }
     noise_plot(ctrl_.noise_history(), rs_.target_noise);
     if (s.denoised_spp > 0)
         ImGui::Text("Shown: denoised at %llu spp (%.0f ms)", static_cast<unsigned long long>(s.denoised_spp), 1e3 * s.denoise_seconds);
     else
         ImGui::Text("Shown: raw%s", s.denoising ? " (denoising...)" : "");
-    if (s.invalid_samples) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Invalid samples: %llu", static_cast<unsigned long long>(s.invalid_samples));
-    else ImGui::Text("Invalid samples: 0");
-    ImGui::Text("First image after a change: %.1f ms", s.first_image_ms);
-    ImGui::Text("Last bake %.2f s%s", s.last_bake_seconds, s.baking ? "  (baking now)" : "");
     if (s.finished && !s.paused)
         ImGui::Text("State: finished (%s)", stop_reason_name(s.stop_reason));
     else
         ImGui::Text("State: %s", s.baking ? "baking" : s.paused ? "paused" : s.rendering ? "rendering" : "starting the next stage");
+    ImGui::Text("First image in %.0f ms, bake %.2f s%s", s.first_image_ms, s.last_bake_seconds,
+                s.baking ? " (now)" : "");
     if (auto scene = ctrl_.baked_scene())
         ImGui::Text("%zu triangles, %zu spheres, %zu lights", scene->triangle_count(), scene->sphere_count(), scene->lights().size());
     ImGui::End();
@@ -199,23 +213,24 @@ void App::panel_denoise() {
     ViewDenoiseSettings d = ctrl_.denoise_settings();
     int mode = static_cast<int>(d.mode);
     if (ImGui::Combo("Denoise", &mode, kDenoisers, IM_ARRAYSIZE(kDenoisers))) d.mode = static_cast<DenoiseMode>(mode);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Filters the accumulated image at 1, 2, 4... spp and when rendering stops;\n"
+                          "never restarts rendering. The Statistics panel says which image is shown.");
     DenoiseSettings& p = d.params;
-    if (d.mode == DenoiseMode::ATrous) {
-        ImGui::SliderInt("Iterations", &p.iterations, 1, 8);
-        ImGui::SliderFloat("Colour weight", &p.sigma_color, 0.25f, 32.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Luminance differences of this many standard errors are smoothed.");
-        ImGui::SliderFloat("Normal weight", &p.sigma_normal, 1.0f, 256.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
-        ImGui::SliderFloat("Depth weight", &p.sigma_depth, 0.05f, 20.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-    }
+    if (d.mode == DenoiseMode::ATrous) ImGui::SliderInt("Iterations", &p.iterations, 1, 8);
     if (d.mode != DenoiseMode::Off) ImGui::SliderFloat("Strength", &p.strength, 0.0f, 1.0f, "%.2f");
-    ctrl_.set_denoise(d);
-    if (d.mode != DenoiseMode::Off) {
-        const RenderStats s = ctrl_.stats();
-        if (rs_.integrator.debug_view != DebugView::Beauty) ImGui::TextDisabled("Debug views are shown raw.");
-        else if (s.denoised_spp > 0) ImGui::TextDisabled("Denoised at %llu spp (at 1, 2, 4... spp and when done).",
-                                                         static_cast<unsigned long long>(s.denoised_spp));
-        else ImGui::TextDisabled("Denoising...");
+    if (d.mode == DenoiseMode::ATrous && ImGui::TreeNode("Edge weights")) {
+        ImGui::SliderFloat("Colour", &p.sigma_color, 0.25f, 32.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Luminance differences of about this many standard errors are smoothed.");
+        ImGui::SliderFloat("Normal", &p.sigma_normal, 1.0f, 256.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Exponent of the normals' dot product: higher keeps creases sharper.");
+        ImGui::SliderFloat("Depth", &p.sigma_depth, 0.05f, 20.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("In units of the local depth gradient: lower keeps silhouettes sharper.");
+        ImGui::TreePop();
     }
+    if (d.mode != DenoiseMode::Off && rs_.integrator.debug_view != DebugView::Beauty)
+        ImGui::TextDisabled("Debug views are shown raw.");
+    ctrl_.set_denoise(d);
 }
 
 }  // namespace ptcr::ui

@@ -52,8 +52,8 @@ void App::panel_camera() {
 
 void App::panel_display() {
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 378), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 270), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(320, 224), ImGuiCond_FirstUseEver);  // room for the denoiser's controls
     if (!ImGui::Begin("Display", &panels_.display)) {
         ImGui::End();
         return;

@@ -369,6 +369,7 @@ void RenderController::worker_loop() {
                 } else {
                     ++stats_.restarts;
                     history_.clear();
+                    stats_.relative_error = 0.0;
                     stats_.denoised_spp = 0;
                 }
                 stats_.paused = req.paused;
@@ -435,7 +436,7 @@ void RenderController::worker_loop() {
                 if (!(final_stage() && denoise_on() && denoise_shown)) show(snap, !final_stage(), false);
                 if (final_stage()) history_ = history;
                 stats_.spp = snap->min_spp;
-                stats_.relative_error = rse;
+                if (final_stage()) stats_.relative_error = rse;  // a preview's noise says nothing
                 if (!first_shown) {
                     first_shown = true;
                     stats_.first_image_ms = ms_since(restart_time);
