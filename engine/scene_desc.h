@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/cow_list.h"
+
 #include "engine/image.h"
 #include "engine/math.h"
 
@@ -53,6 +55,7 @@ struct TextureDesc {
     /// Checker: `checker_scale` squares per unit UV, alternating these two linear colours.
     Vec3 checker_a{0.9f}, checker_b{0.1f};
     float checker_scale = 8.0f;
+    bool operator==(const TextureDesc&) const = default;
 };
 
 /// KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv.
@@ -192,6 +195,7 @@ struct BackgroundDesc {
     float rotation_deg = 0.0f; ///< Map and Sky: rotation about +Y
     float turbidity = 3.0f;    ///< Sky: atmospheric turbidity (1 clear ... 10 hazy)
     Vec3 ground_albedo{0.3f};  ///< Sky: ground reflectance below the horizon
+    bool operator==(const BackgroundDesc&) const = default;
 };
 
 /// The sun: a distant disk of finite angular size (soft, correct penumbrae), sampled as a cone.
@@ -207,6 +211,7 @@ struct SunDesc {
     /// With a Sky background: colour and irradiance follow the sky model's sun (turbidity and
     /// elevation), and `color`/`irradiance` become a tint and a scale.
     bool from_sky = true;
+    bool operator==(const SunDesc&) const = default;
 };
 
 /// A homogeneous participating medium. Coefficients are per scene unit of length.
@@ -235,11 +240,11 @@ struct RenderSettingsDesc {
 
 struct SceneDesc {
     std::string name;
-    std::vector<MeshDesc> meshes;
+    CowList<MeshDesc> meshes;  ///< shared between copies until written (engine/cow_list.h)
     std::vector<MaterialDesc> materials;
     std::vector<ObjectDesc> objects;
     std::vector<CameraDesc> cameras;
-    std::vector<Image> images;
+    CowList<Image> images;     ///< shared between copies until written
     std::vector<TextureDesc> textures;
     std::vector<LightDesc> lights;
     BackgroundDesc background;

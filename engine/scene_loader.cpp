@@ -42,7 +42,7 @@ void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene)
     std::string abs = std::filesystem::absolute(std::filesystem::path(file), ec).lexically_normal().string();
     if (ec) abs = file;
     for (size_t i = 0; i < scene.meshes.size(); ++i)
-        scene.meshes[i].source = {abs, gltf_scene, static_cast<int>(i)};
+        scene.meshes.edit(i).source = {abs, gltf_scene, static_cast<int>(i)};
 }
 
 LoadResult load_scene(const std::string& spec, const LoadOptions& options) {

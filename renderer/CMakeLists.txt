@@ -19,6 +19,7 @@ add_library(ptcr_renderer STATIC
   pbr_bsdf.cpp
   punctual.cpp
   phase.cpp
+  mesh_geometry.cpp
   render_scene.cpp
   render_session.cpp
   sampling.cpp

@@ -26,7 +26,7 @@ std::optional<SurfaceInteraction> visible_hit(const RenderScene& scene, Ray ray,
     for (int i = 0; i < kMaxAlphaSkips; ++i) {
         auto si = scene.intersect(ray);
         if (!si) return si;
-        const Material& mat = scene.material(si->info->material);
+        const Material& mat = scene.material(si->info.material);
         if (!mat.has_alpha) return si;
         float a = scene.eval_alpha(*si);
         if (a >= 1.0f || sampler.get1d() < a) return si;

@@ -52,9 +52,9 @@ Vec3 shadow_transmittance_media(const RenderScene& scene, Ray ray, MediumStack s
         if (const int32_t m = stack.current(); m >= 0)
             tr *= scene.medium(m).transmittance((si ? si->t : 1.0f) * glm::length(ray.d));
         if (!si) return tr;
-        const Material& mat = scene.material(si->info->material);
+        const Material& mat = scene.material(si->info.material);
         if (mat.index_matched) {
-            stack.cross(si->info->material, mat.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
+            stack.cross(si->info.material, mat.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
         } else {
             if (!mat.has_alpha) return Vec3(0.0f);
             const float a = scene.eval_alpha(*si);
@@ -174,9 +174,9 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             }
             // An index-matched medium boundary: crossed without a bounce, like alpha below.
             if (si && pass_through < kMaxPassThrough) {
-                const Material& bm = scene_.material(si->info->material);
+                const Material& bm = scene_.material(si->info.material);
                 if (bm.index_matched) {
-                    media.cross(si->info->material, bm.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
+                    media.cross(si->info.material, bm.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
                     ray = spawn_ray(si->sp, ray.d);
                     ++pass_through;
                     continue;
@@ -190,7 +190,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             break;
         }
         const Vec3 wo = -glm::normalize(ray.d);
-        const Material& mat = scene_.material(si->info->material);
+        const Material& mat = scene_.material(si->info.material);
 
         // Alpha: transparent surfaces are crossed without counting a bounce.
         if (mat.has_alpha && pass_through < kMaxPassThrough) {
@@ -214,10 +214,10 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
         if (mat.is_emissive()) {
             Vec3 le = emission_toward(mp.emission, mat.two_sided_emission, mat.desc.cosine_emission,
                                       si->sp.ng, wo);
-            if (si->info->light < 0 || depth == 0 || specular_bounce) {
+            if (si->info.light < 0 || depth == 0 || specular_bounce) {
                 add(beta * le, depth);
             } else if (le != Vec3(0.0f)) {
-                float pl = light_pdf(scene_, static_cast<uint32_t>(si->info->light), prev_p, si->sp.p, si->sp.ng);
+                float pl = light_pdf(scene_, static_cast<uint32_t>(si->info.light), prev_p, si->sp.p, si->sp.ng);
                 add(beta * le * bsdf_hit_weight(strategy, prev_pdf, pl), depth);
             }
         }
@@ -242,7 +242,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                         MediumStack side_media = media;
                         const float side = glm::dot(ls->wi, si->sp.ng);
                         if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
-                            side_media.cross(si->info->material, mat.interior_medium, side < 0.0f);
+                            side_media.cross(si->info.material, mat.interior_medium, side < 0.0f);
                         const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
                         if (max_component(tr) > 0.0f) {
                             float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
@@ -272,7 +272,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             // Refracting into or out of a closed object (normals point outwards).
             if constexpr (kMedia)
                 if (mat.is_volumetric())
-                    media.cross(si->info->material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
+                    media.cross(si->info.material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
         }
         ray = spawn_ray(si->sp, bs->wi);
         if (!roulette()) break;

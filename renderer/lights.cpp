@@ -22,7 +22,7 @@ std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& l
     b.phi = std::isfinite(power) ? static_cast<float>(std::fmin(power, 1e30)) : 0.0f;
     switch (light.kind) {
     case LightKind::Triangle: {
-        const TriangleVerts& t = scene.triangle(light.index);
+        const TriangleVerts& t = scene.emitter_triangle(light.index);
         b.box.grow(t.p0);
         b.box.grow(t.p1);
         b.box.grow(t.p2);
@@ -231,7 +231,7 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
     LightSample s;
     float pdf = 0.0f;
     if (light.kind == LightKind::Triangle) {
-        const TriangleVerts& t = scene.triangle(light.index);
+        const TriangleVerts& t = scene.emitter_triangle(light.index);
         Vec2 b = sample_uniform_triangle(u);
         TriangleHit h{0.0f, b.x, b.y, 1.0f - b.x - b.y};
         s.point = triangle_point(h, t.p0, t.p1, t.p2);

@@ -130,11 +130,11 @@ MediumStack media_at(const RenderScene& scene, const Vec3& p) {
     for (int i = 0; i < 256; ++i) {
         auto si = scene.intersect(ray);
         if (!si) break;
-        const int32_t mid = si->info->material;
+        const int32_t mid = si->info.material;
         const Material& mat = scene.material(mid);
         if (mat.is_volumetric() || mat.index_matched) {
             const bool entering = glm::dot(d, si->sp.ng) < 0.0f;
-            const int32_t obj = si->info->object;
+            const int32_t obj = si->info.object;
             auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& s) { return s.object == obj && s.entered; });
             if (entering) seen.push_back({mid, obj, true});
             else if (it != seen.end()) seen.erase(it);

@@ -1,68 +1,71 @@
 #include "renderer/render_scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "engine/mesh_shapes.h"
 #include "renderer/triangle.h"
 
 namespace ptcr {
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool finite_transform(const Mat4d& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+}  // namespace
 
 std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, const BakeOptions& opt,
-                                                     Diagnostics& diag) {
+                                                     Diagnostics& diag, const RenderScene* reuse) {
+    const auto t_bake = Clock::now();
     auto scene = std::make_shared<RenderScene>();
     RenderScene& s = *scene;
     const FileLoc loc{desc.name, 0};
 
-    // Textures first: materials refer to them.
-    s.textures_ = TextureStore(desc.images, desc.textures, diag);
+    // Textures first: materials refer to them. Reused when images and textures are unchanged.
+    std::vector<std::shared_ptr<const Image>> images;
+    for (size_t i = 0; i < desc.images.size(); ++i) images.push_back(desc.images.shared(i));
+    if (reuse && reuse->texture_images_ == images && reuse->texture_descs_ == desc.textures) {
+        s.textures_ = reuse->textures_;
+        s.texture_diag_ = reuse->texture_diag_;
+    } else {
+        s.textures_ = std::make_shared<const TextureStore>(desc.images, desc.textures, s.texture_diag_);
+    }
+    diag.append(s.texture_diag_);
+    s.texture_images_ = std::move(images);
+    s.texture_descs_ = desc.textures;
     // Materials: index 0 is the default grey; scene materials follow.
     s.materials_.push_back(Material{});
-    for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_.size(), loc, diag, s.effects_));
+    for (const MaterialDesc& m : desc.materials) s.materials_.push_back(bake_material(m, s.textures_->size(), loc, diag, s.effects_));
     s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
     auto material_index = [&](MaterialId id) -> int32_t {
         return (id >= 0 && static_cast<size_t>(id) < desc.materials.size()) ? id + 1 : 0;
     };
 
-    const MeshDesc quad = make_quad_mesh();
-    const MeshDesc box = make_box_mesh();
-    std::vector<PrimInfo> sphere_info;
-
-    {
-        // Reserve the world-space arrays once: large meshes would otherwise be copied on growth.
-        size_t tris = 0, verts = 0;
-        for (const ObjectDesc& o : desc.objects)
-            if (o.shape == ShapeKind::Mesh && o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
-                tris += desc.meshes[static_cast<size_t>(o.mesh)].indices.size() / 3;
-                verts += desc.meshes[static_cast<size_t>(o.mesh)].positions.size();
-            }
-        s.tris_.reserve(tris + 64);
-        s.info_.reserve(tris + 64);
-        s.shading_normals_.reserve(verts);
-        s.shading_uvs_.reserve(verts);
-        s.shading_uvs1_.reserve(verts);
-        s.shading_tangents_.reserve(verts);
-        s.shading_colors_.reserve(verts);
-    }
+    // Which objects go where: spheres are analytic, quads and boxes join the static world-space
+    // geometry, meshes become instances of their (cached) geometry.
+    std::vector<StaticShapeKey> static_key;
+    std::vector<size_t> mesh_objects;
     for (size_t oi = 0; oi < desc.objects.size(); ++oi) {
         const ObjectDesc& o = desc.objects[oi];
         if (!o.visible) continue;
         const std::string what = "object '" + o.name + "'";
-        bool finite = true;
-        for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r) finite = finite && std::isfinite(o.transform[c][r]);
-        if (!finite) {
+        if (!finite_transform(o.transform)) {
             diag.warning(loc, what + ": non-finite transform, skipped");
             continue;
         }
         if (o.material >= 0 && static_cast<size_t>(o.material) >= desc.materials.size())
             diag.warning(loc, what + ": material index out of range, using the default material");
-        PrimInfo info;
-        info.material = material_index(o.material);
-        info.object = static_cast<int32_t>(oi);
-
+        const int32_t mat = material_index(o.material);
         if (o.shape == ShapeKind::Sphere) {
             SphereShape sh = SphereShape::from_transform(o.transform);
             if (!(sh.area_jacobian_det > 0.0) || !std::isfinite(sh.area_jacobian_det)) {
@@ -70,129 +73,154 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
                 continue;
             }
             s.spheres_.push_back(sh);
-            sphere_info.push_back(info);
-            continue;
-        }
-        const MeshDesc* mesh = nullptr;
-        if (o.shape == ShapeKind::Quad) mesh = &quad;
-        else if (o.shape == ShapeKind::Box) mesh = &box;
-        else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) mesh = &desc.meshes[o.mesh];
-        if (!mesh) {
+            s.sphere_info_.push_back(PrimInfo{mat, -1, static_cast<int32_t>(oi)});
+        } else if (o.shape == ShapeKind::Quad || o.shape == ShapeKind::Box) {
+            static_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi)});
+        } else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
+            mesh_objects.push_back(oi);
+        } else {
             diag.warning(loc, what + ": mesh index out of range, skipped");
-            continue;
         }
-        const Mat4d& m = o.transform;
-        const Mat3d nm = glm::transpose(glm::inverse(Mat3d(m)));
-        const bool flips = glm::determinant(Mat3d(m)) < 0.0;
-        const bool has_n = mesh->normals.size() == mesh->positions.size();
-        const bool has_uv = mesh->uvs.size() == mesh->positions.size();
-        const bool has_uv1 = mesh->uvs1.size() == mesh->positions.size();
-        const bool has_t = mesh->tangents.size() == mesh->positions.size();
-        const bool has_c = mesh->colors.size() == mesh->positions.size();
-        const bool has_attr = has_n || has_uv || has_uv1 || has_t || has_c;
-        if (has_n) s.effects_.add(Effect::ShadingNormals);
-        std::vector<Vec3> world(mesh->positions.size());
-        for (size_t i = 0; i < world.size(); ++i) world[i] = Vec3(transform_point(m, Vec3d(mesh->positions[i])));
-        auto base = static_cast<uint32_t>(s.shading_normals_.size());
-        if (has_attr) {
-            const Mat3d lin(m);
-            const double handed = flips ? -1.0 : 1.0;
-            for (size_t i = 0; i < world.size(); ++i) {
-                Vec3 n = has_n ? Vec3(glm::normalize(nm * Vec3d(mesh->normals[i]))) : Vec3(0.0f);
-                if (!is_finite(n)) n = Vec3(0.0f);
-                s.shading_normals_.push_back(n);
-                Vec2 uv = has_uv ? mesh->uvs[i] : Vec2(0.0f);
-                Vec2 uv1 = has_uv1 ? mesh->uvs1[i] : Vec2(0.0f);
-                s.shading_uvs_.push_back(std::isfinite(uv.x) && std::isfinite(uv.y) ? uv : Vec2(0.0f));
-                s.shading_uvs1_.push_back(std::isfinite(uv1.x) && std::isfinite(uv1.y) ? uv1 : Vec2(0.0f));
-                Vec4 t(0.0f);
-                if (has_t) {
-                    Vec3d tw = lin * Vec3d(Vec3(mesh->tangents[i]));
-                    double len = glm::length(tw);
-                    if (len > 0.0 && std::isfinite(len))
-                        t = Vec4(Vec3(tw / len), static_cast<float>((mesh->tangents[i].w < 0 ? -1.0 : 1.0) * handed));
-                }
-                s.shading_tangents_.push_back(t);
-                Vec4 c = has_c ? mesh->colors[i] : Vec4(1.0f);
-                if (!std::isfinite(c.x + c.y + c.z + c.w)) c = Vec4(1.0f);
-                s.shading_colors_.push_back(glm::clamp(c, Vec4(0.0f), Vec4(1.0f)));
-            }
-        }
-        size_t bad = 0;
-        for (size_t t = 0; t + 2 < mesh->indices.size(); t += 3) {
-            uint32_t i0 = mesh->indices[t], i1 = mesh->indices[t + 1], i2 = mesh->indices[t + 2];
-            if (i0 >= world.size() || i1 >= world.size() || i2 >= world.size()) { ++bad; continue; }
-            if (flips) std::swap(i1, i2);  // keep the authored facing under mirror transforms
-            TriangleVerts tv{world[i0], world[i1], world[i2]};
-            if (!is_finite(tv.p0) || !is_finite(tv.p1) || !is_finite(tv.p2)) { ++bad; continue; }
-            if (has_n) {
-                // The authored normals define the outside: wind the triangle to agree with them
-                // so the geometric normal (used for one-sided emission) faces the same way.
-                Vec3 fn = glm::cross(tv.p1 - tv.p0, tv.p2 - tv.p0);
-                Vec3 an = s.shading_normals_[base + i0] + s.shading_normals_[base + i1] +
-                          s.shading_normals_[base + i2];
-                if (glm::dot(fn, an) < 0.0f) { std::swap(i1, i2); std::swap(tv.p1, tv.p2); }
-            }
-            PrimInfo ti = info;
-            if (has_attr) {
-                ti.v[0] = base + i0; ti.v[1] = base + i1; ti.v[2] = base + i2;
-            }
-            s.tris_.push_back(tv);
-            s.info_.push_back(ti);
-        }
-        if (bad) diag.warning(loc, what + ": " + std::to_string(bad) + " triangles with bad indices or non-finite positions skipped");
     }
-    s.info_.insert(s.info_.end(), sphere_info.begin(), sphere_info.end());
     if (!s.spheres_.empty()) s.effects_.add(Effect::Spheres);
 
+    double bvh_seconds = 0.0;
+    // The static geometry (instance 0 when present).
+    if (!static_key.empty()) {
+        std::shared_ptr<const MeshGeometry> geom;
+        if (reuse && !reuse->instances_.empty() && reuse->instances_[0].geom->source == nullptr &&
+            reuse->instances_[0].geom->static_key == static_key) {
+            geom = reuse->instances_[0].geom;
+        } else {
+            auto g = std::make_shared<MeshGeometry>();
+            const MeshDesc quad = make_quad_mesh();
+            const MeshDesc box = make_box_mesh();
+            for (const StaticShapeKey& k : static_key)
+                append_world_mesh(*g, k.shape == ShapeKind::Quad ? quad : box, k.transform, k.material, k.object);
+            g->static_key = static_key;
+            g->build_bvh();
+            bvh_seconds += g->build_seconds;
+            geom = std::move(g);
+        }
+        Instance in;
+        in.geom = geom;
+        in.world_bounds = geom->bounds;
+        if (geom->size() > 0) s.instances_.push_back(std::move(in));
+    }
+    // Mesh instances. A geometry is built once per mesh and reused from `reuse` when the mesh
+    // is the same object (CowList identity: edited meshes are copies).
+    std::unordered_map<const MeshDesc*, std::shared_ptr<const MeshGeometry>> cache;
+    if (reuse)
+        for (const Instance& in : reuse->instances_)
+            if (in.geom->source) cache.emplace(in.geom->source.get(), in.geom);
+    std::unordered_map<const MeshDesc*, bool> built_now;
+    for (size_t oi : mesh_objects) {
+        const ObjectDesc& o = desc.objects[oi];
+        std::shared_ptr<const MeshDesc> mesh = desc.meshes.shared(static_cast<size_t>(o.mesh));
+        auto it = cache.find(mesh.get());
+        if (it == cache.end()) {
+            auto g = build_mesh_geometry(mesh);
+            bvh_seconds += g->build_seconds;
+            if (g->skipped)
+                diag.warning(loc, "mesh '" + mesh->name + "': " + std::to_string(g->skipped) +
+                                      " triangles with bad indices or non-finite positions skipped");
+            it = cache.emplace(mesh.get(), std::move(g)).first;
+            built_now[mesh.get()] = true;
+            ++s.geometries_built_;
+        } else if (!built_now.count(mesh.get())) {
+            built_now[mesh.get()] = false;
+            ++s.geometries_reused_;
+        }
+        if (it->second->size() == 0) continue;
+        Instance in;
+        in.geom = it->second;
+        in.material = material_index(o.material);
+        in.object = static_cast<int32_t>(oi);
+        in.set_transform(o.transform);
+        const Aabb& lb = in.geom->bounds;
+        for (int c = 0; c < 8; ++c) {
+            Vec3 corner((c & 1) ? lb.hi.x : lb.lo.x, (c & 2) ? lb.hi.y : lb.lo.y, (c & 4) ? lb.hi.z : lb.lo.z);
+            Vec3 w = in.to_world.point(corner);
+            Vec3 e = in.to_world.point_error(corner, Vec3(0.0f));
+            in.world_bounds.grow(w - e);
+            in.world_bounds.grow(w + e);
+        }
+        s.instances_.push_back(std::move(in));
+    }
+    for (Instance& in : s.instances_) {
+        in.prim_base = s.ntri_;
+        s.instance_prim_base_.push_back(s.ntri_);
+        s.ntri_ += in.geom->size();
+        if (in.geom->has_normals) s.effects_.add(Effect::ShadingNormals);
+    }
+
     // Lights: every primitive with an emissive material.
-    const auto ntri = static_cast<uint32_t>(s.tris_.size());
-    for (uint32_t p = 0; p < s.info_.size(); ++p) {
-        const Material& mat = s.materials_[static_cast<size_t>(s.info_[p].material)];
-        // Textured emitters are found by BSDF sampling only (their radiance varies over the
-        // surface, which light sampling by constant power would get wrong).
+    for (Instance& in : s.instances_) {
+        const MeshGeometry& g = *in.geom;
+        const bool per_tri = !g.tri_material.empty();
+        for (uint32_t p = 0; p < g.size(); ++p) {
+            const int32_t mid = per_tri ? g.tri_material[p] : in.material;
+            const Material& mat = s.materials_[static_cast<size_t>(mid)];
+            // Textured emitters are found by BSDF sampling only (their radiance varies over the
+            // surface, which light sampling by constant power would get wrong).
+            if (!mat.is_emissive() || mat.desc.emissive_texture.present() || mat.desc.unlit) {
+                if (!per_tri) break;
+                continue;
+            }
+            const TriangleVerts& lt = g.tris[p];
+            TriangleVerts t = in.identity ? lt
+                                          : TriangleVerts{in.to_world.point(lt.p0), in.to_world.point(lt.p1),
+                                                          in.to_world.point(lt.p2)};
+            Light l;
+            l.kind = LightKind::Triangle;
+            l.prim = in.prim_base + p;
+            l.index = static_cast<uint32_t>(s.emitter_tris_.size());
+            l.emission = mat.emission;
+            l.two_sided = mat.two_sided_emission;
+            l.cosine = mat.desc.cosine_emission;
+            l.area = 0.5 * glm::length(glm::cross(Vec3d(t.p1) - Vec3d(t.p0), Vec3d(t.p2) - Vec3d(t.p0)));
+            if (!(l.area > 0.0)) continue;
+            if (in.light_of_tri.empty()) in.light_of_tri.assign(g.size(), -1);
+            in.light_of_tri[p] = static_cast<int32_t>(s.lights_.size());
+            s.emitter_tris_.push_back(t);
+            s.lights_.push_back(l);
+        }
+    }
+    for (uint32_t i = 0; i < s.spheres_.size(); ++i) {
+        const Material& mat = s.materials_[static_cast<size_t>(s.sphere_info_[i].material)];
         if (!mat.is_emissive() || mat.desc.emissive_texture.present() || mat.desc.unlit) continue;
         Light l;
-        l.prim = p;
+        l.kind = LightKind::Sphere;
+        l.prim = s.ntri_ + i;
+        l.index = i;
         l.emission = mat.emission;
         l.two_sided = mat.two_sided_emission;
         l.cosine = mat.desc.cosine_emission;
-        if (p < ntri) {
-            const TriangleVerts& t = s.tris_[p];
-            l.kind = LightKind::Triangle;
-            l.index = p;
-            l.area = 0.5 * glm::length(glm::cross(Vec3d(t.p1) - Vec3d(t.p0), Vec3d(t.p2) - Vec3d(t.p0)));
-        } else {
-            l.kind = LightKind::Sphere;
-            l.index = p - ntri;
-            l.area = s.spheres_[l.index].surface_area();
-        }
+        l.area = s.spheres_[i].surface_area();
         if (!(l.area > 0.0)) continue;
-        s.info_[p].light = static_cast<int32_t>(s.lights_.size());
+        s.sphere_info_[i].light = static_cast<int32_t>(s.lights_.size());
         s.lights_.push_back(l);
     }
     if (!s.lights_.empty()) s.effects_.add(Effect::EmissiveGeometry);
 
-    // One BVH over triangles, then spheres.
+    // The top level over instances, then spheres.
     std::vector<Aabb> bounds;
-    bounds.reserve(s.info_.size());
-    for (const TriangleVerts& t : s.tris_) {
-        Aabb b;
-        b.grow(t.p0); b.grow(t.p1); b.grow(t.p2);
-        bounds.push_back(b);
-    }
+    bounds.reserve(s.instances_.size() + s.spheres_.size());
+    for (const Instance& in : s.instances_) bounds.push_back(in.world_bounds);
     for (const SphereShape& sh : s.spheres_) bounds.push_back(sh.bounds());
     for (const Aabb& b : bounds) s.bounds_.grow(b);
-    auto t0 = std::chrono::steady_clock::now();
-    s.bvh_.build(bounds);
-    static_assert(sizeof(TriangleVerts) == 3 * sizeof(Vec3));
-    s.wide_.build(s.bvh_, s.tris_.empty() ? nullptr : &s.tris_[0].p0, static_cast<uint32_t>(s.tris_.size()));
+    auto t0 = Clock::now();
+    Bvh top_binary;
+    top_binary.build(bounds);
+    s.top_.build(top_binary, nullptr, 0);
+    bvh_seconds += since(t0);
     s.scalar_traversal_ = opt.scalar_traversal;
-    s.bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.bvh_build_seconds_ = bvh_seconds;
     s.use_bvh_ = opt.use_bvh;
 
     // Background, sun and punctual lights join the area lights (renderer/scene_lighting.h).
-    s.lighting_ = bake_lighting(desc, opt.background_override, s.bounds_, s.lights_, s.effects_, diag);
+    s.lighting_ = bake_lighting(desc, opt.background_override, s.bounds_, s.lights_, s.effects_, diag,
+                                reuse ? &reuse->lighting_ : nullptr);
     // The light tree pays off with many lights but takes seconds to build for hundreds of
     // thousands of emissive triangles (a glowing scanned mesh): an interactive re-bake would
     // stall, so such scenes choose by power (measured: docs/lights.md).
@@ -200,39 +228,145 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     const LightSelection selection =
         s.lights_.size() > kMaxTreeLights ? LightSelection::Power : opt.light_selection;
     s.light_sampler_.build(s, selection);
+    s.bake_seconds_ = since(t_bake);
     return scene;
 }
 
-float RenderScene::intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const {
-    const auto ntri = static_cast<uint32_t>(tris_.size());
-    if (prim < ntri) {
-        if (prim == ray.skip_prim || prim == ray.skip_prim_end) return kInfinity;
-        const TriangleVerts& t = tris_[prim];
-        auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2, ray.skip_prim == kNoPrim);
-        if (!h) return kInfinity;
-        if (hit) *hit = PrimHit{h->t, prim, h->b1, h->b2, Vec3d(0.0)};
-        return h->t;
-    }
-    auto h = intersect_sphere(spheres_[prim - ntri], ray, t_max);
-    if (!h) return kInfinity;
-    if (hit) *hit = PrimHit{h->t, prim, 0.0f, 0.0f, h->p_object};
-    return h->t;
+size_t RenderScene::instance_of(uint32_t prim) const {
+    auto it = std::upper_bound(instance_prim_base_.begin(), instance_prim_base_.end(), prim);
+    return static_cast<size_t>(it - instance_prim_base_.begin()) - 1;
 }
 
-namespace {
-struct SphereHitCtx {
+TriangleVerts RenderScene::triangle(uint32_t prim) const {
+    const Instance& in = instances_[instance_of(prim)];
+    const TriangleVerts& t = in.geom->tris[prim - in.prim_base];
+    if (in.identity) return t;
+    return {in.to_world.point(t.p0), in.to_world.point(t.p1), in.to_world.point(t.p2)};
+}
+
+std::vector<TriangleVerts> RenderScene::world_triangles() const {
+    std::vector<TriangleVerts> out;
+    out.reserve(ntri_);
+    for (const Instance& in : instances_)
+        for (const TriangleVerts& t : in.geom->tris)
+            out.push_back(in.identity ? t
+                                      : TriangleVerts{in.to_world.point(t.p0), in.to_world.point(t.p1),
+                                                      in.to_world.point(t.p2)});
+    return out;
+}
+
+size_t RenderScene::geometry_bytes() const {
+    size_t bytes = top_.stats().bytes + instances_.size() * sizeof(Instance) + spheres_.size() * sizeof(SphereShape);
+    std::vector<const MeshGeometry*> seen;
+    for (const Instance& in : instances_) {
+        bytes += in.light_of_tri.capacity() * 4;
+        if (std::find(seen.begin(), seen.end(), in.geom.get()) != seen.end()) continue;
+        seen.push_back(in.geom.get());
+        bytes += in.geom->bytes();
+    }
+    return bytes;
+}
+
+RenderScene::BvhSummary RenderScene::bvh_summary() const {
+    BvhSummary b;
+    b.instances = instances_.size();
+    b.top_nodes = top_.stats().nodes;
+    b.nodes = b.top_nodes;
+    std::vector<const MeshGeometry*> seen;
+    for (const Instance& in : instances_) {
+        if (std::find(seen.begin(), seen.end(), in.geom.get()) != seen.end()) continue;
+        seen.push_back(in.geom.get());
+        b.nodes += in.geom->bvh.stats().nodes;
+    }
+    b.geometries = seen.size();
+    return b;
+}
+
+// What a query needs to know about the closest hit so far.
+struct RenderScene::HitCtx {
     const RenderScene* scene;
-    Vec3d p_object;  // of the last (hence closest) sphere hit recorded
+    bool any = false;       // occlusion query: stop at the first hit
+    bool scalar = false;
+    uint32_t* cost = nullptr;  // BVH cost query: count nodes and primitive tests
+    uint32_t entry = kNoPrim;  // top-level entry hit: instance, or instances + sphere index
+    uint32_t local = 0;        // triangle within the instance
+    float b1 = 0.0f, b2 = 0.0f;
+    Vec3d p_object{0.0};
 };
+
+namespace {
+// Global skip ids as seen inside an instance: its own triangles by local id, others never match
+// but still mark the ray as leaving a triangle (see intersect_triangle's conservative_t).
+constexpr uint32_t kOtherPrim = kNoPrim - 1;
+uint32_t local_skip(uint32_t global, uint32_t base, uint32_t n) {
+    if (global == kNoPrim) return kNoPrim;
+    return global >= base && global - base < n ? global - base : kOtherPrim;
+}
 }  // namespace
 
-float RenderScene::sphere_test(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
-    auto* c = static_cast<SphereHitCtx*>(ctx);
+float RenderScene::top_test(void* vctx, uint32_t entry, const Ray& ray, float t_max) {
+    auto* c = static_cast<HitCtx*>(vctx);
     const RenderScene& s = *c->scene;
-    auto h = intersect_sphere(s.spheres_[prim - static_cast<uint32_t>(s.tris_.size())], ray, t_max);
-    if (!h) return kInfinity;
-    c->p_object = h->p_object;
-    return h->t;
+    const auto ninst = static_cast<uint32_t>(s.instances_.size());
+    if (entry >= ninst) {
+        auto h = intersect_sphere(s.spheres_[entry - ninst], ray, t_max);
+        if (c->cost) ++*c->cost;
+        if (!h) return kInfinity;
+        if (c->any) return 0.0f;
+        c->entry = entry;
+        c->p_object = h->p_object;
+        return h->t;
+    }
+    const Instance& in = s.instances_[entry];
+    const MeshGeometry& g = *in.geom;
+    Ray r{ray.o, ray.d, local_skip(ray.skip_prim, in.prim_base, g.size()),
+          local_skip(ray.skip_prim_end, in.prim_base, g.size())};
+    // World t = (local unit t + shift) / scale.
+    float scale = 1.0f, shift = 0.0f, tm = t_max;
+    if (!in.identity) {
+        const Vec3 o = in.to_local.point(ray.o);
+        const Vec3 err = in.to_local.point_error(ray.o, Vec3(0.0f));
+        Vec3 d = in.to_local.vector(ray.d);
+        scale = glm::length(d);
+        if (!(scale > 0.0f) || !std::isfinite(scale)) return kInfinity;
+        d /= scale;
+        // Move the origin forward past its rounding error (pbrt-v4's ray transform), so that a
+        // ray leaving a surface does not start behind it in the instance's space.
+        shift = glm::dot(glm::abs(d), err);
+        r.o = o + d * shift;
+        r.d = d;
+        tm = t_max * scale - shift;
+        if (!(tm > 0.0f)) return kInfinity;
+    }
+    if (c->cost) {
+        uint32_t nodes = 0, prims = 0;
+        float best = tm;
+        uint32_t hit_local = kNoPrim;
+        g.binary.traverse(r, tm, [&](uint32_t p, float pt) {
+            ++prims;
+            const TriangleVerts& t = g.tris[p];
+            if (p == r.skip_prim || p == r.skip_prim_end) return kInfinity;
+            auto h = intersect_triangle(r, pt, t.p0, t.p1, t.p2, r.skip_prim == kNoPrim);
+            if (!h) return kInfinity;
+            best = h->t;
+            hit_local = p;
+            return h->t;
+        }, &nodes);
+        *c->cost += 1 + nodes + prims;
+        const float t = (best + shift) / scale;
+        if (hit_local == kNoPrim || !(t < t_max)) return kInfinity;
+        return t;
+    }
+    if (c->any) return g.bvh.occluded(r, tm, {}, c->scalar) ? 0.0f : kInfinity;
+    WideHit wh;
+    if (!g.bvh.intersect(r, tm, &wh, {}, c->scalar)) return kInfinity;
+    const float t = (wh.t + shift) / scale;
+    if (!(t < t_max)) return kInfinity;  // rounding put it at the current closest: a tie
+    c->entry = entry;
+    c->local = wh.prim;
+    c->b1 = wh.b1;
+    c->b2 = wh.b2;
+    return t;
 }
 
 namespace {
@@ -251,119 +385,148 @@ UnitRay to_unit(const Ray& r) {
 std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, float t_max) const {
     const UnitRay unit = to_unit(caller_ray);
     const Ray& ray = unit.ray;
-    const float scale = unit.scale;
-    t_max *= scale;
-    PrimHit best{kInfinity, 0, 0, 0, Vec3d(0.0)};
-    bool found = false;
-    auto test = [&](uint32_t prim, float tm) {
-        PrimHit h;
-        float t = intersect_prim(prim, ray, tm, &h);
-        if (t < tm) { best = h; found = true; }
-        return t;
-    };
+    t_max *= unit.scale;
+    HitCtx ctx{this};
+    ctx.scalar = scalar_traversal_;
+    float t = kInfinity;
+    const auto nentries = static_cast<uint32_t>(instances_.size() + spheres_.size());
     if (use_bvh_) {
-        SphereHitCtx ctx{this, Vec3d(0.0)};
         WideHit wh;
-        if (!wide_.intersect(ray, t_max, &wh, {&RenderScene::sphere_test, &ctx}, scalar_traversal_))
-            return std::nullopt;
-        best = PrimHit{wh.t, wh.prim, wh.b1, wh.b2, ctx.p_object};
-        found = true;
+        if (!top_.intersect(ray, t_max, &wh, {&RenderScene::top_test, &ctx}, scalar_traversal_)) return std::nullopt;
+        t = wh.t;
     } else {
-        for (uint32_t p = 0; p < info_.size(); ++p) {
-            float t = test(p, t_max);
-            if (t < t_max) t_max = t;
+        // Brute force (to show what the BVH buys): every triangle and sphere, no tree. World-space
+        // triangles: an affine map keeps barycentrics, so the hit is rebuilt as from the BVH.
+        for (uint32_t e = 0; e < nentries; ++e) {
+            if (e >= instances_.size()) {
+                float ts = top_test(&ctx, e, ray, t_max);
+                if (ts < t_max) t_max = t = ts;
+                continue;
+            }
+            const Instance& in = instances_[e];
+            for (uint32_t p = 0; p < in.geom->size(); ++p) {
+                if (in.prim_base + p == ray.skip_prim || in.prim_base + p == ray.skip_prim_end) continue;
+                const TriangleVerts& lt = in.geom->tris[p];
+                const TriangleVerts tv = in.identity ? lt
+                                                     : TriangleVerts{in.to_world.point(lt.p0), in.to_world.point(lt.p1),
+                                                                     in.to_world.point(lt.p2)};
+                auto h = intersect_triangle(ray, t_max, tv.p0, tv.p1, tv.p2, ray.skip_prim == kNoPrim);
+                if (!h || !(h->t < t_max)) continue;
+                t_max = t = h->t;
+                ctx.entry = e;
+                ctx.local = p;
+                ctx.b1 = h->b1;
+                ctx.b2 = h->b2;
+            }
         }
     }
-    if (!found) return std::nullopt;
-    SurfaceInteraction si = make_interaction(best, ray);
-    si.t = best.t / scale;
+    if (ctx.entry == kNoPrim) return std::nullopt;
+    SurfaceInteraction si = make_interaction(ctx, t);
+    si.t = t / unit.scale;
     return si;
 }
 
 bool RenderScene::occluded(const Ray& caller_ray, float t_max) const {
     const UnitRay unit = to_unit(caller_ray);
     const Ray& ray = unit.ray;
-    const float scale = unit.scale;
-    t_max *= scale;
-    auto test = [&](uint32_t prim, float tm) { return intersect_prim(prim, ray, tm, nullptr) < tm; };
+    t_max *= unit.scale;
     if (use_bvh_) {
-        SphereHitCtx ctx{this, Vec3d(0.0)};
-        return wide_.occluded(ray, t_max, {&RenderScene::sphere_test, &ctx}, scalar_traversal_);
+        HitCtx ctx{this};
+        ctx.any = true;
+        ctx.scalar = scalar_traversal_;
+        return top_.occluded(ray, t_max, {&RenderScene::top_test, &ctx}, scalar_traversal_);
     }
-    for (uint32_t p = 0; p < info_.size(); ++p)
-        if (test(p, t_max)) return true;
-    return false;
+    return intersect(caller_ray, t_max / unit.scale).has_value();
 }
 
 uint32_t RenderScene::traversal_cost(const Ray& caller_ray) const {
+    if (!use_bvh_) return ntri_ + static_cast<uint32_t>(spheres_.size());
     const UnitRay unit = to_unit(caller_ray);
-    uint32_t nodes = 0, prims = 0;
-    auto test = [&](uint32_t prim, float tm) {
-        ++prims;
-        return intersect_prim(prim, unit.ray, tm, nullptr);
-    };
-    if (use_bvh_) {
-        bvh_.traverse(unit.ray, kInfinity, test, &nodes);
-    } else {
-        float t_max = kInfinity;
-        for (uint32_t p = 0; p < info_.size(); ++p) t_max = std::fmin(t_max, test(p, t_max));
-    }
-    return nodes + prims;
+    // Instances and spheres tested by the top level, plus nodes and triangles inside instances.
+    uint32_t cost = 0;
+    HitCtx ctx{this};
+    ctx.cost = &cost;
+    WideHit wh;
+    top_.intersect(unit.ray, kInfinity, &wh, {&RenderScene::top_test, &ctx}, true);
+    return cost;
 }
 
-SurfaceInteraction RenderScene::make_interaction(const PrimHit& h, const Ray& ray) const {
+SurfaceInteraction RenderScene::make_interaction(const HitCtx& h, float t) const {
     SurfaceInteraction si;
-    si.t = h.t;
-    si.prim = h.prim;
-    si.info = &info_[h.prim];
-    const auto ntri = static_cast<uint32_t>(tris_.size());
-    if (h.prim < ntri) {
-        const TriangleVerts& t = tris_[h.prim];
-        TriangleHit th{h.t, 1.0f - h.b1 - h.b2, h.b1, h.b2};
-        si.sp = triangle_point(th, t.p0, t.p1, t.p2);
-        si.sp.planar_prim = h.prim;
-        si.ns = si.sp.ng;
-        const PrimInfo& pi = *si.info;
-        if (pi.v[0] != ~0u) {
-            Vec3 n = th.b0 * shading_normals_[pi.v[0]] + th.b1 * shading_normals_[pi.v[1]] +
-                     th.b2 * shading_normals_[pi.v[2]];
-            float len = glm::length(n);
-            if (len > 0.0f && std::isfinite(len)) {
-                si.ns = n / len;
-            }
-            si.uv = th.b0 * shading_uvs_[pi.v[0]] + th.b1 * shading_uvs_[pi.v[1]] + th.b2 * shading_uvs_[pi.v[2]];
-            si.uv1 = th.b0 * shading_uvs1_[pi.v[0]] + th.b1 * shading_uvs1_[pi.v[1]] + th.b2 * shading_uvs1_[pi.v[2]];
-            si.color = th.b0 * shading_colors_[pi.v[0]] + th.b1 * shading_colors_[pi.v[1]] + th.b2 * shading_colors_[pi.v[2]];
-            Vec4 t0 = shading_tangents_[pi.v[0]], t1 = shading_tangents_[pi.v[1]], t2 = shading_tangents_[pi.v[2]];
-            if (t0.w != 0.0f && t1.w != 0.0f && t2.w != 0.0f) {
-                Vec3 tv = th.b0 * Vec3(t0) + th.b1 * Vec3(t1) + th.b2 * Vec3(t2);
-                si.tangent = Vec4(tv, t0.w);
-            } else {
-                // No authored tangents: dp/du of the triangle from its UVs.
-                Vec2 uv0 = shading_uvs_[pi.v[0]], uv1 = shading_uvs_[pi.v[1]], uv2 = shading_uvs_[pi.v[2]];
-                Vec2 d1 = uv1 - uv0, d2 = uv2 - uv0;
-                float det = d1.x * d2.y - d1.y * d2.x;
-                if (std::fabs(det) > 1e-20f) {
-                    Vec3 e1 = t.p1 - t.p0, e2 = t.p2 - t.p0;
-                    Vec3 dpdu = (d2.y * e1 - d1.y * e2) / det;
-                    Vec3 dpdv = (d1.x * e2 - d2.x * e1) / det;
-                    // glTF's bitangent points along -v (UV origin top-left).
-                    float w = glm::dot(glm::cross(si.ns, dpdu), -dpdv) < 0.0f ? -1.0f : 1.0f;
-                    if (is_finite(dpdu)) si.tangent = Vec4(dpdu, w);
-                }
-            }
-        } else {
-            si.uv = {h.b1, h.b2};
-        }
-    } else {
-        const SphereShape& sh = spheres_[h.prim - ntri];
+    si.t = t;
+    const auto ninst = static_cast<uint32_t>(instances_.size());
+    if (h.entry >= ninst) {
+        const uint32_t i = h.entry - ninst;
+        si.prim = ntri_ + i;
+        si.info = sphere_info_[i];
+        const SphereShape& sh = spheres_[i];
         si.sp = sphere_point(sh, h.p_object);
         si.ns = si.sp.ng;
         si.uv = sphere_uv(h.p_object);
+        return si;
     }
-    (void)ray;
+    const Instance& in = instances_[h.entry];
+    const MeshGeometry& g = *in.geom;
+    const uint32_t p = h.local;
+    si.prim = in.prim_base + p;
+    const bool per_tri = !g.tri_material.empty();
+    si.info.material = per_tri ? g.tri_material[p] : in.material;
+    si.info.object = per_tri ? g.tri_object[p] : in.object;
+    si.info.light = in.light_of_tri.empty() ? -1 : in.light_of_tri[p];
+
+    const TriangleVerts& tl = g.tris[p];
+    TriangleHit th{t, 1.0f - h.b1 - h.b2, h.b1, h.b2};
+    // Object space first; then the point with its error, and the normals, go to world space.
+    SurfacePoint sp = triangle_point(th, tl.p0, tl.p1, tl.p2);
+    Vec3 ns = sp.ng;
+    auto to_world_n = [&](const Vec3& n) {
+        if (in.identity) return n;
+        Vec3 w = in.normal_to_world(n);
+        float len = glm::length(w);
+        return len > 0.0f && std::isfinite(len) ? w / len : n;
+    };
+    auto to_world_v = [&](const Vec3& v) { return in.identity ? v : in.to_world.vector(v); };
+    if (!in.identity) {
+        Vec3 pw = in.to_world.point(sp.p);
+        sp.error = in.to_world.point_error(sp.p, sp.error);
+        sp.p = pw;
+        sp.ng = to_world_n(sp.ng);
+    }
+    sp.planar_prim = si.prim;
+    si.sp = sp;
+    si.ns = sp.ng;
+    if (!g.vidx.empty() && g.vidx[3 * p] != ~0u) {
+        const uint32_t v0 = g.vidx[3 * p], v1 = g.vidx[3 * p + 1], v2 = g.vidx[3 * p + 2];
+        Vec3 n = th.b0 * g.normals[v0] + th.b1 * g.normals[v1] + th.b2 * g.normals[v2];
+        float len = glm::length(n);
+        if (len > 0.0f && std::isfinite(len)) si.ns = to_world_n(n / len);
+        (void)ns;
+        si.uv = th.b0 * g.uvs[v0] + th.b1 * g.uvs[v1] + th.b2 * g.uvs[v2];
+        si.uv1 = th.b0 * g.uvs1[v0] + th.b1 * g.uvs1[v1] + th.b2 * g.uvs1[v2];
+        si.color = th.b0 * g.colors[v0] + th.b1 * g.colors[v1] + th.b2 * g.colors[v2];
+        const float handed = in.flips ? -1.0f : 1.0f;
+        Vec4 t0 = g.tangents[v0], t1 = g.tangents[v1], t2 = g.tangents[v2];
+        if (t0.w != 0.0f && t1.w != 0.0f && t2.w != 0.0f) {
+            Vec3 tv = to_world_v(th.b0 * Vec3(t0) + th.b1 * Vec3(t1) + th.b2 * Vec3(t2));
+            si.tangent = Vec4(tv, t0.w * handed);
+        } else {
+            // No authored tangents: dp/du of the triangle from its UVs.
+            Vec2 uv0 = g.uvs[v0], uv1 = g.uvs[v1], uv2 = g.uvs[v2];
+            Vec2 d1 = uv1 - uv0, d2 = uv2 - uv0;
+            float det = d1.x * d2.y - d1.y * d2.x;
+            if (std::fabs(det) > 1e-20f) {
+                Vec3 e1 = tl.p1 - tl.p0, e2 = tl.p2 - tl.p0;
+                Vec3 dpdu = to_world_v((d2.y * e1 - d1.y * e2) / det);
+                Vec3 dpdv = to_world_v((d1.x * e2 - d2.x * e1) / det);
+                // glTF's bitangent points along -v (UV origin top-left).
+                float w = glm::dot(glm::cross(si.ns, dpdu), -dpdv) < 0.0f ? -1.0f : 1.0f;
+                if (is_finite(dpdu)) si.tangent = Vec4(dpdu, w);
+            }
+        }
+    } else {
+        si.uv = {h.b1, h.b2};
+    }
     return si;
 }
 
 }  // namespace ptcr
-

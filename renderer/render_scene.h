@@ -1,6 +1,15 @@
 #pragma once
-// The baked, read-only render scene: world-space geometry, one BVH over all primitives,
-// materials, lights and the camera set. Built once from a SceneDesc; shared between threads.
+// The baked, read-only render scene: geometry in two levels, materials, lights and the camera
+// set. Built from a SceneDesc; shared between threads.
+//
+// Two levels. Every mesh object is an instance: a transform and a material over the mesh's own
+// geometry (renderer/mesh_geometry.h: object-space triangles, shading attributes and a wide
+// BVH), shared by all objects that use the mesh. Quads and boxes are flattened into one
+// world-space "static" geometry. A top-level wide BVH holds the instances and the analytic
+// spheres. Baking with `reuse` (the previous bake of the same document) keeps every mesh
+// geometry whose MeshDesc is unchanged (CowList identity), the static geometry when no quad
+// or box changed, the textures and the baked sky: moving an object rebuilds only the top
+// level and the light list, whatever the size of its mesh.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -11,6 +20,7 @@
 #include "renderer/bvh.h"
 #include "renderer/effects.h"
 #include "renderer/lights.h"
+#include "renderer/mesh_geometry.h"
 #include "renderer/material.h"
 #include "renderer/scene_lighting.h"
 #include "renderer/medium.h"
@@ -20,15 +30,10 @@
 
 namespace ptcr {
 
-struct TriangleVerts {
-    Vec3 p0, p1, p2;
-};
-
 struct PrimInfo {
     int32_t material = 0;
     int32_t light = -1;   ///< index into lights, or -1
     int32_t object = -1;  ///< index of the SceneDesc object it came from
-    uint32_t v[3] = {~0u, ~0u, ~0u};  ///< triangles: indices into shading arrays (~0u = none)
 };
 
 /// Everything known about a ray's closest hit, in world space.
@@ -41,7 +46,7 @@ struct SurfaceInteraction {
     Vec4 color{1.0f};    ///< vertex colour (linear RGBA)
     float t = 0.0f;
     uint32_t prim = 0;
-    const PrimInfo* info = nullptr;
+    PrimInfo info;      ///< material, light and object of the primitive hit
 };
 
 /// The material evaluated at a surface point: textures applied, normal map resolved.
@@ -66,8 +71,10 @@ class RenderScene {
 public:
     /// Bakes `desc`. Problems (bad indices, non-finite data) go to `diag`; offending pieces are
     /// skipped. Never throws.
+    /// `reuse`: an earlier bake (of an earlier version of the same scene) whose unchanged parts
+    /// are shared instead of rebuilt; results are identical to a bake without it.
     static std::shared_ptr<const RenderScene> bake(const SceneDesc& desc, const BakeOptions& opt,
-                                                   Diagnostics& diag);
+                                                   Diagnostics& diag, const RenderScene* reuse = nullptr);
 
     /// Closest hit over t in (0, t_max).
     std::optional<SurfaceInteraction> intersect(const Ray& ray, float t_max = kInfinity) const;
@@ -81,7 +88,7 @@ public:
     MaterialPoint eval_material(const SurfaceInteraction& si) const;
     /// Coverage of the surface at a hit (alpha mask / blend), without building a BSDF.
     float eval_alpha(const SurfaceInteraction& si) const;
-    const TextureStore& textures() const { return textures_; }
+    const TextureStore& textures() const { return *textures_; }
     const std::vector<Light>& lights() const { return lights_; }
     const LightSampler& light_sampler() const { return light_sampler_; }
     /// Constant background radiance (black when the background is a map or sky).
@@ -98,48 +105,65 @@ public:
     bool has_index_matched() const { return media_.index_matched; }
     const EffectSet& effects() const { return effects_; }
     const Aabb& bounds() const { return bounds_; }
-    const Bvh& bvh() const { return bvh_; }
-    /// The 4-wide SIMD BVH that intersect() and occluded() traverse (collapsed from bvh()).
-    const WideBvh& wide_bvh() const { return wide_; }
-    size_t triangle_count() const { return tris_.size(); }
+    /// Triangles over all instances (global primitive ids 0..triangle_count()-1), then spheres.
+    size_t triangle_count() const { return ntri_; }
     size_t sphere_count() const { return spheres_.size(); }
-    const TriangleVerts& triangle(size_t i) const { return tris_[i]; }
+    /// World-space vertices of triangle `prim` (global id < triangle_count()).
+    TriangleVerts triangle(uint32_t prim) const;
+    /// All triangles in world space, in global id order (benchmarks, other backends).
+    std::vector<TriangleVerts> world_triangles() const;
+    /// World-space vertices of emissive triangle `i` (Light::index of a triangle light).
+    const TriangleVerts& emitter_triangle(uint32_t i) const { return emitter_tris_[i]; }
     const SphereShape& sphere(size_t i) const { return spheres_[i]; }
-    const PrimInfo& prim_info(uint32_t prim) const { return info_[prim]; }
+    /// Instances of the top level (the static geometry, when present, is instance 0).
+    const std::vector<Instance>& instances() const { return instances_; }
+    /// The top-level BVH over instances and spheres.
+    const WideBvh& top_level() const { return top_; }
+    /// Seconds spent building BVHs in this bake (only what was not reused).
     double bvh_build_seconds() const { return bvh_build_seconds_; }
+    /// Seconds the whole bake took, and how many mesh geometries it built or reused.
+    double bake_seconds() const { return bake_seconds_; }
+    size_t geometries_built() const { return geometries_built_; }
+    size_t geometries_reused() const { return geometries_reused_; }
+    /// Bytes of geometry and BVHs (shared geometries counted once).
+    size_t geometry_bytes() const;
+    struct BvhSummary {
+        size_t instances = 0, geometries = 0;  ///< geometries: distinct (shared counted once)
+        size_t nodes = 0;      ///< wide nodes over the top level and every distinct geometry
+        size_t top_nodes = 0;  ///< wide nodes of the top level
+    };
+    BvhSummary bvh_summary() const;
 
 private:
-    struct PrimHit {
-        float t;
-        uint32_t prim;
-        float b1, b2;     // triangles
-        Vec3d p_object;   // spheres
-    };
-    float intersect_prim(uint32_t prim, const Ray& ray, float t_max, PrimHit* hit) const;
-    SurfaceInteraction make_interaction(const PrimHit& h, const Ray& ray) const;
-    static float sphere_test(void* ctx, uint32_t prim, const Ray& ray, float t_max);
+    struct HitCtx;
+    static float top_test(void* ctx, uint32_t entry, const Ray& ray, float t_max);
+    /// Index of the instance that holds global triangle `prim`.
+    size_t instance_of(uint32_t prim) const;
+    SurfaceInteraction make_interaction(const HitCtx& h, float t) const;
 
-    std::vector<TriangleVerts> tris_;
+    std::vector<Instance> instances_;
+    std::vector<uint32_t> instance_prim_base_;  ///< sorted: first global id of each instance
+    uint32_t ntri_ = 0;
     std::vector<SphereShape> spheres_;
-    std::vector<PrimInfo> info_;  ///< triangles first, then spheres
-    std::vector<Vec3> shading_normals_;  ///< per vertex, zero when the mesh has none
-    std::vector<Vec2> shading_uvs_;
-    std::vector<Vec2> shading_uvs1_;
-    std::vector<Vec4> shading_tangents_;  ///< zero when the mesh has none
-    std::vector<Vec4> shading_colors_;
-    TextureStore textures_;
+    std::vector<PrimInfo> sphere_info_;
+    std::vector<TriangleVerts> emitter_tris_;  ///< world space, indexed by Light::index
+    std::shared_ptr<const TextureStore> textures_;
     std::vector<Material> materials_;
     std::vector<Light> lights_;
     LightSampler light_sampler_;
     MediaSet media_;
-    Bvh bvh_;
-    WideBvh wide_;
+    WideBvh top_;
     bool use_bvh_ = true;
     bool scalar_traversal_ = false;
     SceneLighting lighting_;
     EffectSet effects_;
     Aabb bounds_;
-    double bvh_build_seconds_ = 0.0;
+    double bvh_build_seconds_ = 0.0, bake_seconds_ = 0.0;
+    // What the textures were baked from (reused by a later bake when unchanged).
+    std::vector<std::shared_ptr<const Image>> texture_images_;
+    std::vector<TextureDesc> texture_descs_;
+    Diagnostics texture_diag_;
+    size_t geometries_built_ = 0, geometries_reused_ = 0;
 };
 
 }  // namespace ptcr

@@ -19,7 +19,7 @@ float finite_or(float v, float fallback) { return std::isfinite(v) ? v : fallbac
 
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
-                            Diagnostics& diag) {
+                            Diagnostics& diag, const SceneLighting* previous) {
     SceneLighting lt;
     const FileLoc loc{desc.name, 0};
     if (!bounds.empty()) {
@@ -35,13 +35,24 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
     }
     bg.intensity = std::fmax(0.0f, finite_or(bg.intensity, 1.0f));
     lt.background_kind = bg.kind;
+    lt.baked_background = bg;
+    lt.baked_sun = desc.sun;
+    // The map or sky table of an earlier bake with the same inputs (an interactive edit of
+    // something else): tables are expensive, the rest of the lighting is not.
+    const bool same_inputs = previous && previous->env && previous->baked_background == bg;
 
     if (bg.kind == BackgroundDesc::Kind::Map) {
         const bool ok = bg.image >= 0 && size_t(bg.image) < desc.images.size();
         std::optional<EnvironmentMap> map;
-        if (ok) map = EnvironmentMap::from_image(desc.images[size_t(bg.image)], sanitize_color(bg.color, 1e30f) * bg.intensity,
+        if (ok) lt.baked_image = desc.images.shared(size_t(bg.image));
+        if (ok && same_inputs && previous->baked_image == lt.baked_image) map = std::nullopt;
+        else if (ok) map = EnvironmentMap::from_image(desc.images[size_t(bg.image)], sanitize_color(bg.color, 1e30f) * bg.intensity,
                                                  finite_or(bg.rotation_deg, 0.0f));
-        if (map) {
+        if (ok && same_inputs && previous->baked_image == lt.baked_image) {
+            lt.env = previous->env;
+            lt.env_source = previous->env_source;
+            effects.add(Effect::EnvironmentMap);
+        } else if (map) {
             lt.env = std::make_shared<const EnvironmentMap>(std::move(*map));
             lt.env_source = bg.path.empty() ? desc.images[size_t(bg.image)].name : bg.path;
             effects.add(Effect::EnvironmentMap);
@@ -55,7 +66,8 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
         if (!(bg.turbidity >= 1.0f && bg.turbidity <= 20.0f))
             diag.warning(loc, "sky turbidity " + std::to_string(bg.turbidity) + " outside [1, 20]: clamped");
         auto t0 = std::chrono::steady_clock::now();
-        lt.env = std::make_shared<const EnvironmentMap>(bake_sky(bg, desc.sun));
+        if (same_inputs && previous->baked_sun == desc.sun && previous->env_source == "sky") lt.env = previous->env;
+        else lt.env = std::make_shared<const EnvironmentMap>(bake_sky(bg, desc.sun));
         lt.sky_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         lt.env_source = "sky";
         effects.add(Effect::Sky);

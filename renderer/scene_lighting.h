@@ -32,6 +32,10 @@ struct SceneLighting {
     Vec3 center{0.0f};
     float radius = 1.0f;                         ///< bounding sphere of the scene
     double sky_bake_seconds = 0.0;
+    // What `env` was baked from: a later bake with the same inputs shares it.
+    BackgroundDesc baked_background;
+    SunDesc baked_sun;
+    std::shared_ptr<const Image> baked_image;
 
     /// Distance from `p` to a point certainly beyond the scene (shadow rays to distant lights).
     float far_distance(const Vec3& p) const { return 2.0f * (glm::length(p - center) + radius) + 1.0f; }
@@ -41,6 +45,6 @@ struct SceneLighting {
 /// replaces the background by that constant radiance. Appends lights to `lights`.
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
-                            Diagnostics& diag);
+                            Diagnostics& diag, const SceneLighting* previous = nullptr);
 
 }  // namespace ptcr

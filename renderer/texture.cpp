@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <string>
 
 namespace ptcr {
@@ -114,7 +115,7 @@ Vec2 apply_texture_transform(const TextureTransform& t, Vec2 uv) {
     return p + t.offset;
 }
 
-TextureStore::TextureStore(const std::vector<Image>& images,
+TextureStore::TextureStore(const CowList<Image>& images,
                            const std::vector<TextureDesc>& textures, Diagnostics& diag)
     : images_(images), textures_(textures) {
     for (int i = 0; i < 256; ++i) {
@@ -147,7 +148,7 @@ TextureStore::TextureStore(const std::vector<Image>& images,
             problem = t.image < 0 ? "no image" : "image index " + std::to_string(t.image) +
                                                      " out of range";
         } else {
-            const Image& img = images_[static_cast<size_t>(t.image)];
+            const Image& img = std::as_const(images_)[static_cast<size_t>(t.image)];
             const bool dims_ok = img.width > 0 && img.height > 0 && img.channels >= 1 &&
                                  img.channels <= 4 &&
                                  int64_t(img.width) <= kMaxImagePixels / int64_t(img.height);
@@ -164,7 +165,7 @@ TextureStore::TextureStore(const std::vector<Image>& images,
         int image_index = t.image;
         if (!problem.empty()) {
             std::string label = !t.name.empty() ? t.name
-                                : in_range ? images_[static_cast<size_t>(t.image)].name
+                                : in_range ? std::as_const(images_)[static_cast<size_t>(t.image)].name
                                            : std::string();
             std::string what = !t.name.empty() ? "texture '" + t.name + "'"
                                                : "texture " + std::to_string(ti);
@@ -174,7 +175,7 @@ TextureStore::TextureStore(const std::vector<Image>& images,
             image_index = static_cast<int>(images_.size());
             images_.push_back(make_missing_texture_image(label.empty() ? what : label));
         }
-        const Image& img = images_[static_cast<size_t>(image_index)];
+        const Image& img = std::as_const(images_)[static_cast<size_t>(image_index)];
         b.format = img.is_float() ? Baked::Format::F32 : Baked::Format::U8;
         b.image = image_index;
         b.width = img.width;

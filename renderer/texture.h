@@ -19,7 +19,7 @@ public:
     TextureStore() = default;
     /// Takes the scene's images and textures. A texture whose image is missing, empty or out of
     /// range samples a magenta checker instead, with a warning in `diag` naming it.
-    TextureStore(const std::vector<Image>& images, const std::vector<TextureDesc>& textures,
+    TextureStore(const CowList<Image>& images, const std::vector<TextureDesc>& textures,
                  Diagnostics& diag);
 
     size_t size() const { return textures_.size(); }
@@ -45,7 +45,7 @@ private:
         Vec3 checker_a{0.0f}, checker_b{0.0f};
         float checker_scale = 0.0f;
     };
-    std::vector<Image> images_;  ///< the scene's images, then any placeholders
+    CowList<Image> images_;  ///< the scene's images (shared, not copied), then any placeholders
     std::vector<TextureDesc> textures_;
     std::vector<Baked> baked_;   ///< one per texture
     /// Byte to value: v / 255, and the sRGB electro-optical curve of v / 255.

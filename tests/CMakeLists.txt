@@ -6,6 +6,7 @@ add_executable(ptcr_tests
   main.cpp
   test_bvh.cpp
   test_wide_bvh.cpp
+  test_instances.cpp
   test_geometry.cpp
   test_sampling.cpp
   test_sobol.cpp

@@ -812,7 +812,7 @@ TEST_CASE("native: non-finite numbers are not saved", "[native]") {
     CHECK(err->find("NaN") != std::string::npos);
     CHECK(read_text(path) == before);
     s = make_cornell_box();
-    s.meshes[0].positions[0].x = kInfinity;
+    s.meshes.edit(0).positions[0].x = kInfinity;
     CHECK(save_native_scene(s, path));
 }
 

@@ -100,8 +100,8 @@ struct LightFixture {
         Ray r = spawn_ray(ref, w);
         for (int k = 0; k < 4; ++k) {
             auto h = scene->intersect(r);
-            if (!h || h->info->light < 0) break;
-            sum += double(light_pdf(*scene, static_cast<uint32_t>(h->info->light), ref.p, h->sp.p, h->sp.ng));
+            if (!h || h->info.light < 0) break;
+            sum += double(light_pdf(*scene, static_cast<uint32_t>(h->info.light), ref.p, h->sp.p, h->sp.ng));
             if (!all_crossings) break;
             r = spawn_ray(h->sp, w);
         }

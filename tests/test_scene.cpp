@@ -33,7 +33,7 @@ TEST_CASE("The Cornell box has its measured geometry and one area light", "[scen
     CHECK(s->bounds().hi.y == Approx(0.5488f));
     for (const Light& l : s->lights()) {
         // Faces down into the box.
-        const TriangleVerts& t = s->triangle(l.index);
+        const TriangleVerts& t = s->emitter_triangle(l.index);
         Vec3 n = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
         CHECK(n.y < 0);
     }

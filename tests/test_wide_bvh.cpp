@@ -182,8 +182,10 @@ TEST_CASE("Wide BVH collapses the binary tree: every primitive in exactly one la
     test::Rng rng(24);
     SceneDesc s = random_scene(rng, 5000, 30);
     auto sc = bake(s, true, false);
-    WideBvhStats st = sc->wide_bvh().stats();
-    REQUIRE(st.lanes_used == sc->bvh().prim_order().size());
-    REQUIRE(st.nodes < sc->bvh().nodes().size() / 2);
+    REQUIRE(!sc->instances().empty());
+    const MeshGeometry& g = *sc->instances()[0].geom;
+    WideBvhStats st = g.bvh.stats();
+    REQUIRE(st.lanes_used == g.binary.prim_order().size());
+    REQUIRE(st.nodes < g.binary.nodes().size() / 2);
     REQUIRE(st.sah_cost > 1.0);
 }

@@ -105,7 +105,7 @@ void App::handle_mouse() {
                 // Pressing on the selected object starts moving it.
                 Ray ray;
                 auto hit = pick(mx, my, &ray);
-                if (hit && hit->info && hit->info->object == doc_->selected()) {
+                if (hit && hit->info.object == doc_->selected()) {
                     drag_ = Drag::Move;
                     drag_pivot_ = Vec3d(ray.o) + Vec3d(ray.d) * static_cast<double>(hit->t);
                     drag_start_transform_ = doc_->scene().objects[static_cast<size_t>(doc_->selected())].transform;
@@ -155,7 +155,7 @@ void App::handle_mouse() {
                     autofocus_ = false;
                 }
             } else {
-                const int obj = hit && hit->info ? hit->info->object : -1;
+                const int obj = hit ? hit->info.object : -1;
                 doc_->select(obj < static_cast<int>(doc_->scene().objects.size()) ? obj : -1);
             }
         }

@@ -218,7 +218,9 @@ void RenderController::worker_loop() {
                 BakeOptions opt;
                 opt.use_bvh = req.settings.use_bvh;
                 auto t0 = Clock::now();
-                auto baked = RenderScene::bake(*req.scene, opt, diag);
+                // The previous bake lends its unchanged parts: moving an object rebuilds
+                // only the top level (renderer/render_scene.h).
+                auto baked = RenderScene::bake(*req.scene, opt, diag, scene.get());
                 scene = std::move(baked);
                 scene_version = req.scene_version;
                 scene_bvh = req.settings.use_bvh;

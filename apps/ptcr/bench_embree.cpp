@@ -62,6 +62,7 @@ public:
         device_ = rtcNewDevice(cfg.c_str());
         rtcSetDeviceMemoryMonitorFunction(device_, monitor, nullptr);
         long long before = g_embree_bytes;
+        const std::vector<TriangleVerts> tris = s.world_triangles();  // before timing the build
         auto t0 = std::chrono::steady_clock::now();
         scene_ = rtcNewScene(device_);
         const size_t nt = s.triangle_count();
@@ -72,7 +73,7 @@ public:
             auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                        3 * sizeof(unsigned), nt));
             for (size_t i = 0; i < nt; ++i) {
-                const TriangleVerts& t = s.triangle(i);
+                const TriangleVerts& t = tris[i];
                 const Vec3* p = &t.p0;
                 for (int k = 0; k < 3; ++k) {
                     v[9 * i + 3 * size_t(k) + 0] = p[k].x;

@@ -67,8 +67,8 @@ RaySets make_rays(const RenderScene& scene, const Camera& cam, size_t n) {
     RaySets rs;
     IndependentSampler smp(7);
     std::vector<uint32_t> emitters;
-    for (uint32_t p = 0; p < scene.triangle_count(); ++p)
-        if (scene.prim_info(p).light >= 0) emitters.push_back(p);
+    for (const Light& l : scene.lights())
+        if (l.kind == LightKind::Triangle) emitters.push_back(l.prim);
     const Aabb b = scene.bounds();
     std::vector<SurfacePoint> hits;
     for (size_t i = 0; i < n; ++i) {
@@ -168,10 +168,20 @@ Mismatch compare(const std::vector<HitRec>& ref, const std::vector<HitRec>& got)
     return m;
 }
 
-HitRec scalar_prim(const RenderScene& s, uint32_t prim, const Ray& ray, float t_max) {
-    const auto ntri = static_cast<uint32_t>(s.triangle_count());
+// One flat BVH over the scene's world-space triangles, then spheres: what every backend traces
+// (the renderer's own two-level structure is measured by whole renders, not here).
+struct FlatScene {
+    const RenderScene* scene = nullptr;
+    std::vector<TriangleVerts> tris;
+    Bvh bin;
+    WideBvh wide;
+};
+
+HitRec scalar_prim(const FlatScene& f, uint32_t prim, const Ray& ray, float t_max) {
+    const RenderScene& s = *f.scene;
+    const auto ntri = static_cast<uint32_t>(f.tris.size());
     if (prim < ntri) {
-        const TriangleVerts& t = s.triangle(prim);
+        const TriangleVerts& t = f.tris[prim];
         auto h = intersect_triangle(ray, t_max, t.p0, t.p1, t.p2);
         return h ? HitRec{h->t, prim} : HitRec{kInfinity, kNoPrim};
     }
@@ -180,12 +190,12 @@ HitRec scalar_prim(const RenderScene& s, uint32_t prim, const Ray& ray, float t_
 }
 
 float sphere_only(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
-    const auto& s = *static_cast<const RenderScene*>(ctx);
-    return scalar_prim(s, prim, ray, t_max).t;
+    const auto& f = *static_cast<const FlatScene*>(ctx);
+    return scalar_prim(f, prim, ray, t_max).t;
 }
 
-std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const BenchOptions& opt, int threads,
-                                   EmbreeScene* embree) {
+std::vector<Backend> make_backends(const FlatScene& s, const BenchOptions& opt, int threads, EmbreeScene* embree) {
+    const WideBvh& w = s.wide;
     (void)threads;
     std::vector<Backend> out;
     if (embree && !opt.no_embree) {
@@ -200,7 +210,7 @@ std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const
         b.any = [embree](const Ray& r, float tm) { return embree->occluded(r, tm); };
         out.push_back(std::move(b));
     }
-    OtherPrimTest other{&sphere_only, const_cast<RenderScene*>(&s)};
+    OtherPrimTest other{&sphere_only, const_cast<FlatScene*>(&s)};
     for (bool scalar : {false, true}) {
         Backend b;
         b.name = scalar ? "scalar" : "simd";
@@ -216,7 +226,7 @@ std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const
         b.name = "binary";
         b.closest = [&s](const Ray& r, float tm) {
             HitRec best{kInfinity, kNoPrim};
-            s.bvh().traverse(r, tm, [&](uint32_t p, float t_max) {
+            s.bin.traverse(r, tm, [&](uint32_t p, float t_max) {
                 HitRec h = scalar_prim(s, p, r, t_max);
                 if (h.t < t_max) best = h;
                 return h.t;
@@ -224,7 +234,7 @@ std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const
             return best;
         };
         b.any = [&s](const Ray& r, float tm) {
-            return s.bvh().traverse_any(r, tm, [&](uint32_t p, float t_max) { return scalar_prim(s, p, r, t_max).t < t_max; });
+            return s.bin.traverse_any(r, tm, [&](uint32_t p, float t_max) { return scalar_prim(s, p, r, t_max).t < t_max; });
         };
         out.push_back(std::move(b));
     }
@@ -232,7 +242,7 @@ std::vector<Backend> make_backends(const RenderScene& s, const WideBvh& w, const
         Backend b;
         b.name = "brute";
         b.max_prims = 20000;
-        const auto n = static_cast<uint32_t>(s.triangle_count() + s.sphere_count());
+        const auto n = static_cast<uint32_t>(s.tris.size() + s.scene->sphere_count());
         b.closest = [&s, n](const Ray& r, float tm) {
             HitRec best{kInfinity, kNoPrim};
             for (uint32_t p = 0; p < n; ++p) {
@@ -268,9 +278,12 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (prims == 0) { std::printf("%s: no geometry\n", name.c_str()); return; }
 
     // Build times: the binary SAH tree, then its collapse into the wide tree (both threaded).
+    FlatScene flat;
+    flat.scene = &s;
+    flat.tris = s.world_triangles();
     std::vector<Aabb> bounds;
-    for (size_t i = 0; i < s.triangle_count(); ++i) {
-        Aabb a; const TriangleVerts& t = s.triangle(i);
+    for (const TriangleVerts& t : flat.tris) {
+        Aabb a;
         a.grow(t.p0); a.grow(t.p1); a.grow(t.p2);
         bounds.push_back(a);
     }
@@ -280,13 +293,11 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (opt.sah_bins > 0) bo.bins = opt.sah_bins;
     if (opt.sah_traversal_cost > 0.0) bo.traversal_cost = float(opt.sah_traversal_cost);
     if (opt.max_leaf > 0) bo.max_leaf_size = opt.max_leaf;
-    Bvh bin;
     auto t0 = Clock::now();
-    bin.build(bounds, bo);
+    flat.bin.build(bounds, bo);
     double bin_ms = seconds_since(t0) * 1e3;
-    WideBvh wide;
     t0 = Clock::now();
-    wide.build(bin, s.triangle_count() ? &s.triangle(0).p0 : nullptr, static_cast<uint32_t>(s.triangle_count()));
+    flat.wide.build(flat.bin, flat.tris.empty() ? nullptr : &flat.tris[0].p0, static_cast<uint32_t>(flat.tris.size()));
     double wide_ms = bin_ms + seconds_since(t0) * 1e3;
 
     std::unique_ptr<EmbreeScene> embree;
@@ -298,21 +309,21 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (!cd) { std::printf("%s: %s\n", name.c_str(), cam_error.c_str()); return; }
     Camera cam(*cd, 960, 720);
     RaySets rs = make_rays(s, cam, static_cast<size_t>(opt.rays));
-    auto backends = make_backends(s, wide, opt, threads, embree.get());
+    auto backends = make_backends(flat, opt, threads, embree.get());
     for (Backend& be : backends) {
         if (be.name == "simd" || be.name == "scalar") be.build_ms = wide_ms;
         if (be.name == "binary") be.build_ms = bin_ms;
     }
 
-    WideBvhStats ws = wide.stats();
-    size_t bin_bytes = bin.nodes().size() * sizeof(BvhNode) + bin.prim_order().size() * 4;
+    WideBvhStats ws = flat.wide.stats();
+    size_t bin_bytes = flat.bin.nodes().size() * sizeof(BvhNode) + flat.bin.prim_order().size() * 4;
     std::printf("\n%s: %zu triangles, %zu spheres (bake %.0f ms)\n", name.c_str(), s.triangle_count(),
                 s.sphere_count(), bake_s * 1e3);
     std::printf("  wide BVH: build %.1f ms (binary %.1f + collapse), %zu nodes, %zu packets (%.0f%% lanes used), "
                 "SAH %.2f, %.1f bytes/prim\n", wide_ms, bin_ms, ws.nodes, ws.packets,
                 100.0 * double(ws.lanes_used) / double(std::max<size_t>(1, 4 * ws.packets)), ws.sah_cost,
                 double(ws.bytes) / double(prims));
-    std::printf("  binary BVH: %zu nodes, %.1f bytes/prim\n", bin.nodes().size(), double(bin_bytes) / double(prims));
+    std::printf("  binary BVH: %zu nodes, %.1f bytes/prim\n", flat.bin.nodes().size(), double(bin_bytes) / double(prims));
     if (embree) std::printf("  embree: build %.1f ms, %.1f bytes/prim\n", embree->build_ms(),
                             double(embree->bytes()) / double(prims));
 
@@ -368,7 +379,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                                    {"mrays_per_s", rate[ti].wall}, {"mrays_per_cpu_s", rate[ti].cpu},
                                    {"build_ms", be.build_ms}, {"ray_count", rays.size()},
                                    {"hits_differ", mm.count}, {"hits_checked", mm.checked},
-                                   {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? bin.nodes().size() : ws.nodes},
+                                   {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? flat.bin.nodes().size() : ws.nodes},
                                    {"sah_cost", be.name == "simd" || be.name == "scalar" ? ws.sah_cost : 0.0},
                                    {"bytes_per_prim", be.name == "embree" ? double(embree->bytes()) / double(prims)
                                                       : be.name == "brute" ? 0.0
@@ -413,7 +424,20 @@ void sweep(const BenchOptions& opt, nlohmann::json& records) {
             Vec3 tgt(2.0f * smp.get1d() - 1.0f, 2.0f * smp.get1d() - 1.0f, 0.0f);
             rays.push_back({{org, glm::normalize(tgt - org)}, kInfinity});
         }
-        auto bes = make_backends(*s, s->wide_bvh(), opt, 1, nullptr);
+        FlatScene flat;
+        flat.scene = s.get();
+        flat.tris = s->world_triangles();
+        {
+            std::vector<Aabb> boxes;
+            for (const TriangleVerts& t : flat.tris) {
+                Aabb a;
+                a.grow(t.p0); a.grow(t.p1); a.grow(t.p2);
+                boxes.push_back(a);
+            }
+            flat.bin.build(boxes);
+            flat.wide.build(flat.bin, flat.tris.empty() ? nullptr : &flat.tris[0].p0, static_cast<uint32_t>(flat.tris.size()));
+        }
+        auto bes = make_backends(flat, opt, 1, nullptr);
         const size_t tris = s->triangle_count();
         double rate[3];
         const char* const pick[3] = {"simd", "binary", "brute"};

@@ -73,7 +73,9 @@ int run_info(const InfoOptions& opt) {
     for (const CameraDesc& c : desc->cameras) dof = dof || effective_aperture_radius(c) > 0.0;
     if (dof) effects.push_back("depth_of_field");
     j["effects"] = effects;
-    j["bvh"] = {{"nodes", scene->bvh().nodes().size()}, {"depth", scene->bvh().depth()},
+    const RenderScene::BvhSummary bs = scene->bvh_summary();
+    j["bvh"] = {{"instances", bs.instances}, {"geometries", bs.geometries}, {"nodes", bs.nodes},
+                {"top_nodes", bs.top_nodes}, {"bytes", scene->geometry_bytes()},
                 {"build_seconds", scene->bvh_build_seconds()}};
     if (opt.json) {
         std::printf("%s\n", j.dump(2).c_str());
@@ -109,8 +111,9 @@ int run_info(const InfoOptions& opt) {
     std::string e;
     for (const auto& n : effects) e += (e.empty() ? "" : ", ") + n;
     std::printf("effects    %s\n", e.empty() ? "(none)" : e.c_str());
-    std::printf("bvh        %zu nodes, depth %d, built in %.3f s\n", scene->bvh().nodes().size(),
-                scene->bvh().depth(), scene->bvh_build_seconds());
+    std::printf("bvh        two levels: %zu instances of %zu geometries, %zu wide nodes (%zu in the top level), "
+                "%.1f MiB, built in %.3f s\n", bs.instances, bs.geometries, bs.nodes, bs.top_nodes,
+                double(scene->geometry_bytes()) / 1048576.0, scene->bvh_build_seconds());
     return kExitOk;
 }
 

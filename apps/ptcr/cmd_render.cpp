@@ -271,7 +271,7 @@ int run_render(const RenderOptions& o) {
         j["spheres"] = scene->sphere_count();
         j["lights"] = scene->lights().size();
         j["sky_bake_seconds"] = scene->lighting().sky_bake_seconds;
-        j["bvh_nodes"] = scene->bvh().nodes().size();
+        j["bvh_nodes"] = scene->bvh_summary().nodes;
         j["bvh"] = bake.use_bvh;
         std::string tmp = o.stats + ".tmp-ptcr";
         {

@@ -63,22 +63,12 @@ SceneSnapshot Document::snapshot() const {
 
 void Document::restore(Entry& e, Entry& detached) {
     // Give back meshes/images that an earlier undo detached into `e` (a redo of an import).
-    for (MeshDesc& m : e.meshes) scene_.meshes.push_back(std::move(m));
-    for (Image& i : e.images) scene_.images.push_back(std::move(i));
-    e.meshes.clear();
-    e.images.clear();
+    scene_.meshes.append(std::move(e.meshes));
+    scene_.images.append(std::move(e.images));
     // Detach what was appended after the snapshot (an undo of an import or add).
     SceneSnapshot& s = e.snapshot;
-    if (scene_.meshes.size() > s.mesh_count) {
-        auto first = scene_.meshes.begin() + static_cast<std::ptrdiff_t>(s.mesh_count);
-        detached.meshes.assign(std::make_move_iterator(first), std::make_move_iterator(scene_.meshes.end()));
-        scene_.meshes.erase(first, scene_.meshes.end());
-    }
-    if (scene_.images.size() > s.image_count) {
-        auto first = scene_.images.begin() + static_cast<std::ptrdiff_t>(s.image_count);
-        detached.images.assign(std::make_move_iterator(first), std::make_move_iterator(scene_.images.end()));
-        scene_.images.erase(first, scene_.images.end());
-    }
+    if (scene_.meshes.size() > s.mesh_count) scene_.meshes.move_tail_to(s.mesh_count, detached.meshes);
+    if (scene_.images.size() > s.image_count) scene_.images.move_tail_to(s.image_count, detached.images);
     scene_.name = std::move(s.name);
     scene_.materials = std::move(s.materials);
     scene_.objects = std::move(s.objects);
@@ -279,8 +269,8 @@ std::vector<int> Document::import_scene(SceneDesc other) {
         ids.push_back(static_cast<int>(scene_.objects.size()));
         scene_.objects.push_back(std::move(o));
     }
-    for (MeshDesc& m : other.meshes) scene_.meshes.push_back(std::move(m));
-    for (Image& i : other.images) scene_.images.push_back(std::move(i));
+    scene_.meshes.append(std::move(other.meshes));
+    scene_.images.append(std::move(other.images));
     for (TextureDesc& t : other.textures) scene_.textures.push_back(std::move(t));
     for (MaterialDesc& m : other.materials) scene_.materials.push_back(std::move(m));
     for (CameraDesc& c : other.cameras) scene_.cameras.push_back(std::move(c));
@@ -325,12 +315,12 @@ bool Document::save(const std::string& path, Diagnostics& diagnostics) {
         for (size_t i = 0; i < nm; ++i)
             if (mesh_used[i]) {
                 mesh_map[i] = static_cast<int32_t>(out.meshes.size());
-                out.meshes.push_back(std::move(scene_.meshes[i]));
+                out.meshes.push_shared(scene_.meshes.shared(i));
             }
         for (size_t i = 0; i < ni; ++i)
             if (image_used[i]) {
                 image_map[i] = static_cast<int32_t>(out.images.size());
-                out.images.push_back(std::move(scene_.images[i]));
+                out.images.push_shared(scene_.images.shared(i));
             }
         auto remap = [](int32_t id, const std::vector<int32_t>& map) {
             return id >= 0 && static_cast<size_t>(id) < map.size() ? map[static_cast<size_t>(id)] : id;
@@ -339,10 +329,6 @@ bool Document::save(const std::string& path, Diagnostics& diagnostics) {
         for (TextureDesc& t : out.textures) t.image = remap(t.image, image_map);
         out.background.image = remap(out.background.image, image_map);
         err = save_native_scene(out, path, &warnings);
-        for (size_t i = 0; i < nm; ++i)
-            if (mesh_map[i] >= 0) scene_.meshes[i] = std::move(out.meshes[static_cast<size_t>(mesh_map[i])]);
-        for (size_t i = 0; i < ni; ++i)
-            if (image_map[i] >= 0) scene_.images[i] = std::move(out.images[static_cast<size_t>(image_map[i])]);
     }
     if (err) {
         diagnostics.error({path, 0}, *err);

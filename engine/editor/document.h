@@ -165,8 +165,8 @@ private:
         ChangeKind kind = ChangeKind::None;
         int merge_object = -1;  ///< set_object_transform merge key, -1 = not mergeable
         /// Meshes/images detached by undo (appended after `snapshot`), given back on redo.
-        std::vector<MeshDesc> meshes;
-        std::vector<Image> images;
+        CowList<MeshDesc> meshes;
+        CowList<Image> images;
     };
 
     SceneSnapshot snapshot() const;

@@ -609,7 +609,7 @@ void merge_scene(SceneDesc& dst, SceneDesc src) {
     };
     size_t img0 = dst.images.size(), tex0 = dst.textures.size(), mat0 = dst.materials.size(),
            mesh0 = dst.meshes.size();
-    for (Image& i : src.images) dst.images.push_back(std::move(i));
+    dst.images.append(std::move(src.images));
     for (TextureDesc& t : src.textures) {
         t.image = shift(t.image, img0);
         dst.textures.push_back(std::move(t));
@@ -618,7 +618,7 @@ void merge_scene(SceneDesc& dst, SceneDesc src) {
         for (const auto& f : kMatSlots) (m.*f.field).texture = shift((m.*f.field).texture, tex0);
         dst.materials.push_back(std::move(m));
     }
-    for (MeshDesc& m : src.meshes) dst.meshes.push_back(std::move(m));
+    dst.meshes.append(std::move(src.meshes));
     for (ObjectDesc& o : src.objects) {
         o.mesh = shift(o.mesh, mesh0);
         o.material = shift(o.material, mat0);
