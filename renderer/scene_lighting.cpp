@@ -90,7 +90,12 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
         if (!std::isfinite(sd.irradiance) || sd.irradiance < 0.0f)
             diag.warning(loc, "sun irradiance must be a non-negative number: the sun is off");
         const bool sky_sun = bg.kind == BackgroundDesc::Kind::Sky && sd.from_sky && !background_override;
-        if (sky_sun) e = sanitize_color(sky_sun_irradiance(bg, sd), 1e30f);
+        if (sky_sun) {
+            const bool same = previous && previous->baked_background == bg && previous->baked_sun == sd &&
+                              previous->sky_sun_irradiance.x >= 0.0f;
+            lt.sky_sun_irradiance = same ? previous->sky_sun_irradiance : sanitize_color(sky_sun_irradiance(bg, sd), 1e30f);
+            e = lt.sky_sun_irradiance;
+        }
         Vec3 dir = sun_direction(sd);
         double diam = glm::radians(double(std::fmin(std::fmax(finite_or(sd.angular_diameter_deg, 0.0f), 0.0f), 180.0f)));
         if (!is_finite(dir) || !std::isfinite(sd.elevation_deg) || !std::isfinite(sd.azimuth_deg)) {

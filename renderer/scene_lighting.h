@@ -36,6 +36,7 @@ struct SceneLighting {
     BackgroundDesc baked_background;
     SunDesc baked_sun;
     std::shared_ptr<const Image> baked_image;
+    Vec3 sky_sun_irradiance{-1.0f};  ///< the sky model's sun (costly to integrate), if computed
 
     /// Distance from `p` to a point certainly beyond the scene (shadow rays to distant lights).
     float far_distance(const Vec3& p) const { return 2.0f * (glm::length(p - center) + radius) + 1.0f; }
