@@ -154,7 +154,20 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
         if (in.geom->has_normals) s.effects_.add(Effect::ShadingNormals);
     }
 
-    // Lights: every primitive with an emissive material.
+    // Lights: every primitive with an emissive material. Reserve first: a glowing scanned mesh
+    // has hundreds of thousands, and growing the arrays would dominate an interactive re-bake.
+    auto is_light_material = [&](int32_t mid) {
+        const Material& mat = s.materials_[static_cast<size_t>(mid)];
+        return mat.is_emissive() && !mat.desc.emissive_texture.present() && !mat.desc.unlit;
+    };
+    {
+        size_t n = 0;
+        for (const Instance& in : s.instances_)
+            if (!in.geom->tri_material.empty() || is_light_material(in.material)) n += in.geom->size();
+        n = std::min(n, size_t(1) << 26);
+        s.lights_.reserve(n + s.spheres_.size() + 8);
+        s.emitter_tris_.reserve(n);
+    }
     for (Instance& in : s.instances_) {
         const MeshGeometry& g = *in.geom;
         const bool per_tri = !g.tri_material.empty();
@@ -163,7 +176,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
             const Material& mat = s.materials_[static_cast<size_t>(mid)];
             // Textured emitters are found by BSDF sampling only (their radiance varies over the
             // surface, which light sampling by constant power would get wrong).
-            if (!mat.is_emissive() || mat.desc.emissive_texture.present() || mat.desc.unlit) {
+            if (!is_light_material(mid)) {
                 if (!per_tri) break;
                 continue;
             }
