@@ -17,8 +17,11 @@ namespace ptcr {
 namespace {
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 
-// Model files often come without any light: preview them under a uniform white environment
-// rather than render black.
+// Model files often come without any light. A uniform environment would be a furnace: a white
+// model vanishes into it and smooth dielectrics and metals reflect nothing but a flat colour.
+// They are shown in daylight instead: the analytic sky (a blue zenith, a bright horizon, a grey
+// ground below it) and its sun from the front left and above of the default view (which looks
+// along -Z), so shading, shadows and reflections read (docs/import.md).
 void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec) {
     bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f || s.sun.enabled ||
                s.background.kind != BackgroundDesc::Kind::Constant;
@@ -26,8 +29,15 @@ void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec)
     for (const MaterialDesc& m : s.materials)
         lit = lit || (max_component(m.emission) > 0.0f && !m.emissive_texture.present());
     if (lit) return;
+    s.background = BackgroundDesc{};
+    s.background.kind = BackgroundDesc::Kind::Sky;
     s.background.color = Vec3(1.0f);
-    d.info({spec, 0}, "the scene has no lights: using a uniform white environment (--background sets another)");
+    s.sun = SunDesc{};
+    s.sun.enabled = true;
+    s.sun.from_sky = true;
+    s.sun.elevation_deg = 40.0f;
+    s.sun.azimuth_deg = -35.0f;  // from +Z towards -X: the default view's front left
+    d.info({spec, 0}, "the scene has no lights: using a daylight sky and sun (--background replaces the sky with a constant colour)");
 }
 
 std::string known_builtins() {

@@ -4,6 +4,7 @@
 add_library(ptcr_view_core STATIC
   render_controller.cpp
   camera_controller.cpp
+  selection_mask.cpp
 )
 target_link_libraries(ptcr_view_core PUBLIC ptcr_renderer PRIVATE ptcr_warnings)
 
@@ -23,7 +24,7 @@ endif()
 # viewer runs from any directory. Editing a shader re-runs the configure step.
 set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
 set(PTCR_SHADER_DEFS "")
-foreach(shader display.vert display.frag)
+foreach(shader display.vert display.frag outline.frag)
   file(READ ${shader_dir}/${shader} src)
   string(MAKE_C_IDENTIFIER ${shader} ident)
   string(APPEND PTCR_SHADER_DEFS "inline constexpr const char* k_${ident} = R\"ptcr_glsl(${src})ptcr_glsl\";\n")

@@ -206,6 +206,14 @@ int App::run() {
         std::printf("viewer: UI frame work (after 10 warm-up frames; frame-rate cap %d) %s; last bake %.2f s; %llu spp, %.2f Mrays/s\n",
                     fps_cap_, times_.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
         if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
+        const SceneDesc& sc = doc_->scene();
+        const int sel = doc_->selected();
+        static const char* kBackgrounds[] = {"constant", "map", "sky"};
+        std::printf("scene: %zu objects, %zu materials, %zu lights, %s background; selected: %s%s\n",
+                    sc.objects.size(), sc.materials.size(), sc.lights.size(),
+                    kBackgrounds[static_cast<int>(sc.background.kind)],
+                    sel >= 0 ? sc.objects[static_cast<size_t>(sel)].name.c_str() : "none",
+                    outline_mask_ ? " (outlined)" : "");
     }
     return 0;
 }
@@ -213,6 +221,16 @@ int App::run() {
 void App::frame() {
     t_frame_begin_ = Clock::now();
     poll_load();
+    if (!startup_done_ && !initial_load_ && !load_) run_startup_actions();
+    if (startup_done_ && !select_done_ && !load_ && queued_loads_.empty()) {
+        select_done_ = true;
+        if (!opt_.select.empty()) {
+            const auto& objs = doc_->scene().objects;
+            auto it = std::find_if(objs.begin(), objs.end(), [&](const ObjectDesc& o) { return o.name == opt_.select; });
+            if (it != objs.end()) doc_->select(static_cast<int>(it - objs.begin()));
+            else message("--select: no object named '" + opt_.select + "'", true);
+        }
+    }
     const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin_).count();
 
     ImGui_ImplOpenGL3_NewFrame();
@@ -251,6 +269,11 @@ void App::frame() {
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     display_->draw(0, 0, fb_w_, fb_h_, disp_);
+    if (outline_mask_ && display_->has_image()) {
+        static const float orange[4] = {1.0f, 0.62f, 0.12f, 0.95f};
+        const float px = win_w_ > 0 ? static_cast<float>(fb_w_) / static_cast<float>(win_w_) : 1.0f;
+        display_->draw_outline(0, 0, fb_w_, fb_h_, 1.5f * px, orange);
+    }
     if (profile) glFinish();
     auto tp2 = Clock::now();
     ImGui::Render();
@@ -305,37 +328,37 @@ void App::sync_render() {
         shown_serial_ = img.serial;
         shown_preview_ = img.preview;
     }
+    update_outline();
 }
 
-// The selection outline: the selected object's world bounds projected to the screen.
+// Asks the mask thread for the selection's mask in the current view (at half the framebuffer's
+// resolution) and uploads the newest one it finished. Never waits for it.
+void App::update_outline() {
+    const int sel = show_outline_ ? doc_->selected() : -1;
+    auto scene = sel >= 0 ? ctrl_.baked_scene() : nullptr;
+    mask_.request(scene, cam_.camera(), std::max(1, fb_w_ / 2), std::max(1, fb_h_ / 2), sel);
+    auto m = mask_.result();
+    // A mask of an object that is no longer selected (or of a deleted one) is not shown.
+    if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
+    if (m != outline_mask_) {
+        if (m) display_->upload_mask(m->width, m->height, m->pixels.data());
+        else display_->upload_mask(0, 0, nullptr);
+        outline_mask_ = std::move(m);
+    }
+}
+
+// The selection outline itself is drawn in GL from the mask (frame()); here only the name.
 void App::draw_overlay() {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    const int sel = doc_->selected();
-    if (show_outline_ && sel >= 0) {
-        Aabb3d b = object_world_bounds(doc_->scene(), sel);
-        if (!b.empty() && win_w_ > 0 && win_h_ > 0) {
-            ViewBasis v = view_basis(cam_.camera(), double(win_w_) / double(win_h_));
-            ImVec2 lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
-            bool behind = false;
-            ImVec2 pts[8];
-            for (int i = 0; i < 8; ++i) {
-                Vec3d p = project(v, b.corner(i));
-                if (p.z <= 0.0) behind = true;
-                pts[i] = ImVec2(static_cast<float>((p.x + 1.0) * 0.5 * win_w_), static_cast<float>((1.0 - p.y) * 0.5 * win_h_));
-                lo = ImVec2(std::min(lo.x, pts[i].x), std::min(lo.y, pts[i].y));
-                hi = ImVec2(std::max(hi.x, pts[i].x), std::max(hi.y, pts[i].y));
-            }
-            if (!behind) {
-                const ImU32 col = IM_COL32(255, 170, 40, 230);
-                // The box's 12 edges, then its screen rectangle, lightly.
-                static const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                                                 {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-                for (const auto& e : edges) dl->AddLine(pts[e[0]], pts[e[1]], col, 1.5f);
-                dl->AddRect(lo, hi, IM_COL32(255, 170, 40, 90), 0.0f, 0, 1.0f);
-                const std::string& name = doc_->scene().objects[static_cast<size_t>(sel)].name;
-                dl->AddText(ImVec2(lo.x, lo.y - 16.0f), col, name.c_str());
-            }
-        }
+    if (outline_mask_ && !outline_mask_->empty() && win_w_ > 0 && win_h_ > 0) {
+        const auto& m = *outline_mask_;
+        const float sx = static_cast<float>(win_w_) / static_cast<float>(m.width);
+        const float sy = static_cast<float>(win_h_) / static_cast<float>(m.height);
+        const std::string& name = doc_->scene().objects[static_cast<size_t>(m.object)].name;
+        const float x = std::max(4.0f, static_cast<float>(m.x0) * sx);
+        const float y = std::max(22.0f, static_cast<float>(m.y0) * sy - 18.0f);
+        dl->AddText(ImVec2(x + 1.0f, y + 1.0f), IM_COL32(0, 0, 0, 160), name.c_str());
+        dl->AddText(ImVec2(x, y), IM_COL32(255, 170, 40, 240), name.c_str());
     }
     if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
     if (fly_mode_)

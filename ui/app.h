@@ -17,6 +17,7 @@
 #include "ui/file_dialog.h"
 #include "ui/gl_display.h"
 #include "ui/render_controller.h"
+#include "ui/selection_mask.h"
 #include "ui/viewer.h"
 
 struct GLFWwindow;
@@ -82,6 +83,7 @@ private:
     void frame();
     void sync_render();
     void draw_overlay();
+    void update_outline();
 
     // app_input.cpp
     void handle_mouse();
@@ -94,8 +96,15 @@ private:
     // app_menu.cpp
     void draw_menu();
     void draw_modals();
+    /// Starts loading `path` in the background, or queues it behind the running load.
     void start_load(const std::string& path, LoadJob::Mode mode);
+    /// The drop dialog's answer for pending_drops_: Import adds them all; Replace replaces the
+    /// scene with the first and adds the others.
+    void answer_drop(LoadJob::Mode mode);
+    /// After the first load: the command line's --drop files and --select (tests, scripts).
+    void run_startup_actions();
     void poll_load();
+    void start_queued_load();
     /// `render_copy`, when given, is an identical copy of `scene` to bake (saves a copy here).
     void replace_document(SceneDesc scene, const std::string& path,
                           std::shared_ptr<const SceneDesc> render_copy = nullptr);
@@ -129,6 +138,8 @@ private:
     bool fly_mode_ = false;
     bool fly_collide_ = true;
     bool show_outline_ = true;
+    SelectionMask mask_{5};  ///< the selection outline's mask, traced off the UI thread
+    std::shared_ptr<const SelectionMaskImage> outline_mask_;  ///< uploaded to display_
     Panels panels_;
 
     uint64_t seen_version_ = ~uint64_t(0);
@@ -160,8 +171,13 @@ private:
 
     // Files and dialogs.
     std::optional<LoadJob> load_;
-    std::vector<std::string> pending_drops_;
+    std::deque<std::pair<std::string, LoadJob::Mode>> queued_loads_;  ///< behind load_
+    bool startup_done_ = false;  ///< run_startup_actions ran
+    bool select_done_ = false;   ///< --select applied (after the drops loaded)
+    std::vector<std::string> pending_drops_;      ///< scene files waiting for "add or replace"
+    std::vector<std::string> pending_env_drops_;  ///< maps dropped with them (load after them)
     bool ask_drop_mode_ = false;
+    bool drop_dialog_open_ = false;
     FileDialog file_dialog_;
     enum class DialogPurpose { None, Open, Import, SaveAs, Environment };
     DialogPurpose dialog_purpose_ = DialogPurpose::None;

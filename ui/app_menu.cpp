@@ -128,28 +128,43 @@ void App::draw_modals() {
     if (ask_drop_mode_) {
         ImGui::OpenPopup("Dropped scene");
         ask_drop_mode_ = false;
+        drop_dialog_open_ = true;
     }
     if (ImGui::BeginPopupModal("Dropped scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::Text("%s", pending_drops_.empty() ? "" : pending_drops_.front().c_str());
-        ImGui::Text("Add it to the current scene, or replace the scene?");
+        for (const std::string& p : pending_drops_) ImGui::TextUnformatted(p.c_str());
+        for (const std::string& p : pending_env_drops_) ImGui::TextDisabled("then the environment map %s", p.c_str());
+        ImGui::TextUnformatted(pending_drops_.size() > 1 ? "Add them to the current scene, or replace the scene (with the first, adding the others)?"
+                                              : "Add it to the current scene, or replace the scene?");
         bool done = false;
         if (ImGui::Button("Add to scene")) {
-            start_load(pending_drops_.front(), LoadJob::Mode::Import);
+            answer_drop(LoadJob::Mode::Import);
             done = true;
         }
         ImGui::SameLine();
         if (ImGui::Button("Replace")) {
-            start_load(pending_drops_.front(), LoadJob::Mode::Replace);
+            answer_drop(LoadJob::Mode::Replace);
             done = true;
         }
         ImGui::SameLine();
-        if (ImGui::Button("Cancel")) done = true;
-        if (done) {
+        if (ImGui::Button("Cancel")) {
             pending_drops_.clear();
+            pending_env_drops_.clear();
+            done = true;
+        }
+        if (done) {
             ImGui::CloseCurrentPopup();
+            drop_dialog_open_ = false;
         }
         ImGui::EndPopup();
     }
+}
+
+void App::answer_drop(LoadJob::Mode mode) {
+    for (size_t i = 0; i < pending_drops_.size(); ++i)
+        start_load(pending_drops_[i], i == 0 ? mode : LoadJob::Mode::Import);
+    for (const std::string& p : pending_env_drops_) start_load(p, LoadJob::Mode::Environment);
+    pending_drops_.clear();
+    pending_env_drops_.clear();
 }
 
 void App::request_quit() {
@@ -157,23 +172,39 @@ void App::request_quit() {
     else quit_ = true;
 }
 
+// Scene files wait for the "add or replace" answer (one dialog for everything dropped together);
+// environment maps dropped with them load after them (a replaced scene keeps the map), alone
+// at once. Anything else is reported and ignored.
 void App::on_drop(int count, const char** paths) {
+    if (!ask_drop_mode_ && !drop_dialog_open_) {
+        pending_drops_.clear();  // a new drop
+        pending_env_drops_.clear();
+    }
     for (int i = 0; i < count; ++i) {
         std::string p = paths[i];
-        if (has_ext(kEnvExts, p)) {
-            start_load(p, LoadJob::Mode::Environment);
-        } else if (has_ext(kSceneExts, p)) {
-            pending_drops_ = {p};
-            ask_drop_mode_ = true;
-        } else {
-            message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr)", true);
-        }
+        if (has_ext(kEnvExts, p)) pending_env_drops_.push_back(p);
+        else if (has_ext(kSceneExts, p)) pending_drops_.push_back(p);
+        else message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr); ignored", true);
+    }
+    if (pending_drops_.empty()) answer_drop(LoadJob::Mode::Import);  // only maps: no question
+    else if (opt_.drop_answer == "add") answer_drop(LoadJob::Mode::Import);
+    else if (opt_.drop_answer == "replace") answer_drop(LoadJob::Mode::Replace);
+    else ask_drop_mode_ = true;
+}
+
+void App::run_startup_actions() {
+    startup_done_ = true;
+    if (!opt_.drop.empty()) {
+        std::vector<const char*> paths;
+        for (const std::string& p : opt_.drop) paths.push_back(p.c_str());
+        on_drop(static_cast<int>(paths.size()), paths.data());
     }
 }
 
 void App::start_load(const std::string& path, LoadJob::Mode mode) {
     if (load_) {
-        message("still loading " + load_->path + "; try again when it is done", true);
+        queued_loads_.emplace_back(path, mode);
+        message("queued " + path + " (after " + load_->path + ")");
         return;
     }
     LoadJob job;
@@ -213,13 +244,14 @@ void App::poll_load() {
             message("environment map " + load_->path);
         }
         load_.reset();
+        start_queued_load();
         return;
     }
     if (!ready(load_->scene)) return;
     LoadedScene loaded = load_->scene.get();
     LoadResult& r = loaded.result;
-    for (const Diagnostic& d : r.diagnostics.all())
-        if (d.severity != Severity::Info) message(format_diagnostic(d), d.severity == Severity::Error);
+    // Notes too: "no lights: using a daylight sky" tells why the model looks as it does.
+    for (const Diagnostic& d : r.diagnostics.all()) message(format_diagnostic(d), d.severity == Severity::Error);
     if (!r.scene) {
         message(load_->path + ": not loaded; the current scene is unchanged", true);
         if (initial_load_) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
@@ -233,6 +265,14 @@ void App::poll_load() {
     }
     initial_load_ = false;
     load_.reset();
+    start_queued_load();
+}
+
+void App::start_queued_load() {
+    if (load_ || queued_loads_.empty()) return;
+    auto [path, mode] = queued_loads_.front();
+    queued_loads_.pop_front();
+    start_load(path, mode);
 }
 
 void App::save_as(const std::string& path) {

@@ -10,7 +10,7 @@ namespace ptcr::ui {
 
 namespace {
 
-GLuint compile(GLenum kind, const char* src, std::string* error) {
+GLuint compile(GLenum kind, const char* src, const char* name, std::string* error) {
     GLuint s = glCreateShader(kind);
     glShaderSource(s, 1, &src, nullptr);
     glCompileShader(s);
@@ -19,11 +19,45 @@ GLuint compile(GLenum kind, const char* src, std::string* error) {
     if (!ok) {
         char log[2048] = {};
         glGetShaderInfoLog(s, sizeof log, nullptr, log);
-        if (error) *error = std::string(kind == GL_VERTEX_SHADER ? "display.vert: " : "display.frag: ") + log;
+        if (error) *error = std::string(name) + ": " + log;
         glDeleteShader(s);
         return 0;
     }
     return s;
+}
+
+// Links the full-screen vertex shader with fragment shader `fs` (named `fs_name` in errors).
+GLuint link_program(const char* fs, const char* fs_name, std::string* error) {
+    GLuint vs = compile(GL_VERTEX_SHADER, shaders::k_display_vert, "display.vert", error);
+    if (!vs) return 0;
+    GLuint f = compile(GL_FRAGMENT_SHADER, fs, fs_name, error);
+    if (!f) {
+        glDeleteShader(vs);
+        return 0;
+    }
+    GLuint program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, f);
+    glLinkProgram(program);
+    glDeleteShader(vs);
+    glDeleteShader(f);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        if (error) *error = std::string(fs_name) + " link: " + log;
+        glDeleteProgram(program);
+        return 0;
+    }
+    return program;
+}
+
+void texture_params(GLint filter) {
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
 }  // namespace
@@ -40,6 +74,8 @@ int tonemap_shader_code(ToneMap t) {
 }
 
 GlDisplay::~GlDisplay() {
+    if (mask_) glDeleteTextures(1, &mask_);
+    if (outline_program_) glDeleteProgram(outline_program_);
     if (mapped_) glDeleteTextures(1, &mapped_);
     if (fbo_) glDeleteFramebuffers(1, &fbo_);
     if (texture_) glDeleteTextures(1, &texture_);
@@ -48,40 +84,64 @@ GlDisplay::~GlDisplay() {
 }
 
 bool GlDisplay::init(std::string* error) {
-    GLuint vs = compile(GL_VERTEX_SHADER, shaders::k_display_vert, error);
-    if (!vs) return false;
-    GLuint fs = compile(GL_FRAGMENT_SHADER, shaders::k_display_frag, error);
-    if (!fs) {
-        glDeleteShader(vs);
-        return false;
-    }
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        glGetProgramInfoLog(program_, sizeof log, nullptr, log);
-        if (error) *error = std::string("display shader link: ") + log;
-        return false;
-    }
+    program_ = link_program(shaders::k_display_frag, "display.frag", error);
+    if (!program_) return false;
+    outline_program_ = link_program(shaders::k_outline_frag, "outline.frag", error);
+    if (!outline_program_) return false;
     loc_film_ = glGetUniformLocation(program_, "u_film");
     loc_exposure_ = glGetUniformLocation(program_, "u_exposure");
     loc_tonemap_ = glGetUniformLocation(program_, "u_tonemap");
     loc_dither_ = glGetUniformLocation(program_, "u_dither");
     loc_size_ = glGetUniformLocation(program_, "u_film_size");
+    loc_mask_ = glGetUniformLocation(outline_program_, "u_mask");
+    loc_view_size_ = glGetUniformLocation(outline_program_, "u_view_size");
+    loc_radius_ = glGetUniformLocation(outline_program_, "u_radius");
+    loc_color_ = glGetUniformLocation(outline_program_, "u_color");
     glGenVertexArrays(1, &vao_);
     glGenTextures(1, &texture_);
     glBindTexture(GL_TEXTURE_2D, texture_);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    texture_params(GL_NEAREST);
+    glGenTextures(1, &mask_);
+    glBindTexture(GL_TEXTURE_2D, mask_);
+    texture_params(GL_LINEAR);
     return true;
+}
+
+void GlDisplay::upload_mask(int width, int height, const uint8_t* mask) {
+    if (width <= 0 || height <= 0 || !mask) {
+        mask_w_ = mask_h_ = 0;
+        return;
+    }
+    glBindTexture(GL_TEXTURE_2D, mask_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (width != mask_w_ || height != mask_h_) {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, width, height, 0, GL_RED, GL_UNSIGNED_BYTE, mask);
+        mask_w_ = width;
+        mask_h_ = height;
+    } else {
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE, mask);
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+}
+
+void GlDisplay::draw_outline(int x, int y, int w, int h, float radius_px, const float rgba[4]) const {
+    if (mask_w_ <= 0 || w <= 0 || h <= 0) return;
+    glViewport(x, y, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glUseProgram(outline_program_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, mask_);
+    glUniform1i(loc_mask_, 0);
+    glUniform2f(loc_view_size_, static_cast<float>(w), static_cast<float>(h));
+    glUniform1f(loc_radius_, radius_px);
+    glUniform4f(loc_color_, rgba[0], rgba[1], rgba[2], rgba[3]);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glDisable(GL_BLEND);
 }
 
 void GlDisplay::upload(const FilmSnapshot& film) {

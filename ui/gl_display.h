@@ -1,7 +1,8 @@
 #pragma once
 // Shows the float film in the window: uploads it as an RGB32F texture and draws it through the
 // display shader (shaders/display.frag: exposure, tone mapping, sRGB, dither). Display settings
-// are uniforms only: changing them never touches the render.
+// are uniforms only: changing them never touches the render. The selection outline is drawn over
+// it from a mask texture (shaders/outline.frag).
 #include <cstdint>
 
 #include "renderer/film.h"
@@ -27,6 +28,13 @@ public:
     void draw(int x, int y, int w, int h, const DisplaySettings& display);
     /// Runs the display shader over the film into the currently bound framebuffer at (x, y, w, h).
     void draw_direct(int x, int y, int w, int h, const DisplaySettings& display) const;
+    /// Uploads the selection mask (ui/selection_mask.h; width x height bytes, top row first);
+    /// a null `mask` removes it.
+    void upload_mask(int width, int height, const uint8_t* mask);
+    bool has_mask() const { return mask_w_ > 0; }
+    /// Draws the outline of the mask (shaders/outline.frag) blended over the viewport
+    /// (x, y, w, h) of the bound framebuffer; `radius_px` is half the line width.
+    void draw_outline(int x, int y, int w, int h, float radius_px, const float rgba[4]) const;
     bool has_image() const { return tex_w_ > 0; }
     int image_width() const { return tex_w_; }
     int image_height() const { return tex_h_; }
@@ -38,6 +46,9 @@ private:
     bool mapped_valid_ = false;
     DisplaySettings mapped_settings_;
     int tex_w_ = 0, tex_h_ = 0;
+    unsigned outline_program_ = 0, mask_ = 0;
+    int mask_w_ = 0, mask_h_ = 0;
+    int loc_mask_ = -1, loc_view_size_ = -1, loc_radius_ = -1, loc_color_ = -1;
     int loc_film_ = -1, loc_exposure_ = -1, loc_tonemap_ = -1, loc_dither_ = -1, loc_size_ = -1;
 };
 

@@ -19,6 +19,13 @@ void add_view_command(CLI::App& app, ViewOptions& o) {
     cmd->add_option("--height", o.height, "Window height (default 800)");
     cmd->add_option("--threads", o.threads, "Render threads (default: all cores)");
     cmd->add_flag("-q,--quiet", o.quiet, "No summary on exit");
+    // Scripting the window as a user would (tests): drops and a selection after the first load.
+    cmd->add_option("--drop", o.drop, "After the scene loads, handle these files as if dropped on the window")
+        ->group("Scripting");
+    cmd->add_option("--drop-answer", o.drop_answer, "Dropped scenes: add or replace (default: ask in a dialog)")
+        ->group("Scripting");
+    cmd->add_option("--select", o.select, "After loading (and the drops), select the object of this name")
+        ->group("Scripting");
 }
 
 int run_view(const ViewOptions& o) {
@@ -31,6 +38,8 @@ int run_view(const ViewOptions& o) {
     if (o.width < 64 || o.width > 16384 || o.height < 64 || o.height > 16384)
         return usage("--width and --height must be between 64 and 16384");
     if (o.threads < 0 || o.threads > 4096) return usage("--threads must be between 0 (all) and 4096");
+    if (!o.drop_answer.empty() && o.drop_answer != "add" && o.drop_answer != "replace")
+        return usage("--drop-answer must be add or replace");
     if (!o.screenshot.empty() && o.exit_after <= 0.0)
         return usage("--screenshot needs --exit-after (the screenshot is taken when the viewer exits)");
 #ifdef PTCR_HAVE_VIEWER
@@ -42,6 +51,9 @@ int run_view(const ViewOptions& o) {
     v.screenshot = o.screenshot;
     v.threads = o.threads;
     v.quiet = o.quiet;
+    v.drop = o.drop;
+    v.drop_answer = o.drop_answer;
+    v.select = o.select;
     return ui::run_viewer(v);
 #else
     std::fprintf(stderr,

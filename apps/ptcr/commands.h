@@ -68,6 +68,9 @@ struct ViewOptions {
     int width = 1280, height = 800;
     int threads = 0;
     bool quiet = false;
+    std::vector<std::string> drop;  ///< files put through the drop handler after the first load
+    std::string drop_answer;        ///< "add" or "replace" for dropped scenes; empty: ask
+    std::string select;             ///< object name to select once loaded
 };
 void add_view_command(CLI::App& app, ViewOptions& opt);
 int run_view(const ViewOptions& opt);

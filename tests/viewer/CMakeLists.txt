@@ -2,7 +2,7 @@
 # shader comparison and the screenshot test need the viewer build and run under xvfb-run
 # (skipped, exit 77, when it is missing).
 include(Catch)
-add_executable(ptcr_viewer_tests ../main.cpp test_render_controller.cpp test_camera_controller.cpp)
+add_executable(ptcr_viewer_tests ../main.cpp test_render_controller.cpp test_camera_controller.cpp test_selection_mask.cpp)
 target_link_libraries(ptcr_viewer_tests PRIVATE ptcr_view_core ptcr_editor Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_viewer_tests PROPERTIES LABELS "viewer;unit")
 
@@ -46,4 +46,19 @@ if(PTCR_HAVE_VIEWER)
   add_executable(ptcr_viewer_ui_tests ../main.cpp test_viewer_files.cpp test_outline_view.cpp)
   target_link_libraries(ptcr_viewer_ui_tests PRIVATE ptcr_ui Catch2::Catch2 ptcr_warnings)
   catch_discover_tests(ptcr_viewer_ui_tests PROPERTIES LABELS "viewer;unit")
+endif()
+
+if(PTCR_HAVE_VIEWER)
+  # Drag and drop (add, malformed, replace with a map) and the selection outline, under Xvfb.
+  add_test(NAME viewer.drop_and_outline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drop.sh $<TARGET_FILE:ptcr> $<TARGET_FILE:ptcr_png_check>
+                   ${PROJECT_SOURCE_DIR}/tests/data/gltf)
+  set_tests_properties(viewer.drop_and_outline PROPERTIES LABELS "viewer" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+if(PTCR_HAVE_VIEWER)
+  # Ctrl+D, Ctrl+S, Ctrl+Z, Ctrl+S and Esc sent to the window (xdotool); the file follows.
+  add_test(NAME viewer.save_keys
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/save_keys.sh $<TARGET_FILE:ptcr>
+                   ${PROJECT_SOURCE_DIR}/docs/scenes/sky-spheres.json chrome)
+  set_tests_properties(viewer.save_keys PROPERTIES LABELS "viewer" SKIP_RETURN_CODE 77 TIMEOUT 150)
 endif()

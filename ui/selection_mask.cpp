@@ -1,0 +1,129 @@
+#include "ui/selection_mask.h"
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "renderer/camera.h"
+
+namespace ptcr::ui {
+
+namespace {
+// Equal for the mask: the lens is closed, so only the pinhole geometry matters.
+bool same_view(const CameraDesc& a, const CameraDesc& b) {
+    return a.position == b.position && a.target == b.target && a.up == b.up && a.vfov_deg == b.vfov_deg &&
+           a.orthographic == b.orthographic && a.ortho_height == b.ortho_height && a.aspect == b.aspect;
+}
+}  // namespace
+
+bool trace_selection_mask(const RenderScene& scene, const CameraDesc& camera, int width, int height, int object,
+                          SelectionMaskImage& out, const std::function<bool()>& cancelled) {
+    width = std::max(1, width);
+    height = std::max(1, height);
+    CameraDesc c = camera;
+    c.fstop = 0.0;
+    c.aperture_radius = 0.0;
+    const Camera cam(c, width, height);
+    out.width = width;
+    out.height = height;
+    out.object = object;
+    out.camera = camera;
+    out.scene = &scene;
+    out.pixels.assign(static_cast<size_t>(width) * static_cast<size_t>(height), 0);
+    int x0 = width, y0 = height, x1 = 0, y1 = 0;
+    for (int y = 0; y < height; ++y) {
+        if (cancelled && cancelled()) return false;
+        uint8_t* row = out.pixels.data() + static_cast<size_t>(y) * static_cast<size_t>(width);
+        for (int x = 0; x < width; ++x) {
+            Ray r = cam.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Vec2(0.5f));
+            auto hit = scene.intersect(r);
+            if (hit && hit->info && hit->info->object == object) {
+                row[x] = 255;
+                x0 = std::min(x0, x);
+                x1 = std::max(x1, x + 1);
+                y0 = std::min(y0, y);
+                y1 = y + 1;
+            }
+        }
+    }
+    out.x0 = x0;
+    out.y0 = y0;
+    out.x1 = x1;
+    out.y1 = y1;
+    return true;
+}
+
+SelectionMask::SelectionMask(int nice) : nice_(nice) {
+    thread_ = std::thread([this] { worker_loop(); });
+}
+
+SelectionMask::~SelectionMask() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+void SelectionMask::request(std::shared_ptr<const RenderScene> scene, const CameraDesc& camera, int width,
+                            int height, int object) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Request& r = request_;
+    if (r.scene == scene && r.width == width && r.height == height && r.object == object && same_view(r.camera, camera))
+        return;
+    r.scene = std::move(scene);
+    r.camera = camera;
+    r.width = width;
+    r.height = height;
+    r.object = object;
+    ++r.serial;
+    if (object < 0 || !r.scene) {
+        result_.reset();  // nothing selected: no outline at once
+        done_serial_ = r.serial;
+    }
+    wake_.notify_all();
+}
+
+std::shared_ptr<const SelectionMaskImage> SelectionMask::result() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return result_;
+}
+
+bool SelectionMask::busy() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return done_serial_ != request_.serial;
+}
+
+void SelectionMask::worker_loop() {
+    if (nice_ > 0) static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice_));
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+        wake_.wait(lock, [&] { return quit_ || done_serial_ != request_.serial; });
+        if (quit_) return;
+        const Request job = request_;
+        lock.unlock();
+        auto img = std::make_shared<SelectionMaskImage>();
+        bool ok = false;
+        if (job.scene && job.object >= 0) {
+            // A newer request abandons this trace (checked once per row).
+            auto cancelled = [&] {
+                std::lock_guard<std::mutex> l(mutex_);
+                return quit_ || request_.serial != job.serial;
+            };
+            ok = trace_selection_mask(*job.scene, job.camera, job.width, job.height, job.object, *img, cancelled);
+        }
+        lock.lock();
+        if (request_.serial == job.serial) {
+            done_serial_ = job.serial;
+            if (ok) {
+                img->serial = ++published_;
+                result_ = std::move(img);
+            }
+        }
+    }
+}
+
+}  // namespace ptcr::ui
