@@ -22,12 +22,14 @@ constexpr std::string_view kBuiltinPrefix = "builtin:";
 // They are shown in daylight instead: the analytic sky (a blue zenith, a bright horizon, a grey
 // ground below it) and its sun from the front left and above of the default view (which looks
 // along -Z), so shading, shadows and reflections read (docs/import.md).
-void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec) {
+// `emitters_light`: untextured emitters count as light sources (OBJ, .scn: the Cornell box's
+// lamp); in glTF, whose lights are KHR_lights_punctual, emission is a glow on a lit model.
+void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec, bool emitters_light) {
     bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f || s.sun.enabled ||
                s.background.kind != BackgroundDesc::Kind::Constant;
-    // Untextured emitters are light sources; emissive textures (glowing details) are not.
+    // Emissive textures (glowing details) are never light sources.
     for (const MaterialDesc& m : s.materials)
-        lit = lit || (max_component(m.emission) > 0.0f && !m.emissive_texture.present());
+        lit = lit || (emitters_light && max_component(m.emission) > 0.0f && !m.emissive_texture.present());
     if (lit) return;
     s.background = BackgroundDesc{};
     s.background.kind = BackgroundDesc::Kind::Sky;
@@ -83,12 +85,12 @@ LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
         gopt.scene = options.gltf_scene;
         r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec, gopt);
         if (r.scene) tag_mesh_sources(*r.scene, spec, ext == ".obj" ? -1 : options.gltf_scene);
-        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec, ext == ".obj");
         return r;
     }
     if (ext == ".scn") {  // PTCR 2.0 scenes
         r = load_scn(spec);
-        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec, true);
         return r;
     }
     // The native format stores its own background: no default lighting is added.

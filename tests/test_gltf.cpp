@@ -262,10 +262,12 @@ TEST_CASE("gltf: external buffer, data URI and GLB give the same scene", "[gltf]
     for (Container c : {Container::DataUri, Container::External, Container::Glb}) {
         std::string path = g.write(dir, "tri" + std::to_string(int(c)), c);
         LoadResult r = load_scene(path);  // through the dispatcher: .gltf and .glb
-        // The dispatcher adds a note (and a white environment) for models without lights.
+        // The dispatcher adds a note (and a daylight sky) for models without lights.
         REQUIRE(r.diagnostics.all().size() == 1);
         CHECK(r.diagnostics.all()[0].severity == Severity::Info);
+        CHECK(r.scene->background.kind == BackgroundDesc::Kind::Sky);
         CHECK(r.scene->background.color == Vec3(1.0f));
+        CHECK(r.scene->sun.enabled);
         r.diagnostics = Diagnostics{};
         INFO(path << "\n" << all_text(r));
         REQUIRE(r.scene);

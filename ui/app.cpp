@@ -270,9 +270,9 @@ void App::frame() {
     glClear(GL_COLOR_BUFFER_BIT);
     display_->draw(0, 0, fb_w_, fb_h_, disp_);
     if (outline_mask_ && display_->has_image()) {
-        static const float orange[4] = {1.0f, 0.62f, 0.12f, 0.95f};
-        const float px = win_w_ > 0 ? static_cast<float>(fb_w_) / static_cast<float>(win_w_) : 1.0f;
-        display_->draw_outline(0, 0, fb_w_, fb_h_, 1.5f * px, orange);
+        static const float orange[4] = {1.0f, 0.62f, 0.12f, 1.0f};
+        const auto& m = *outline_mask_;  // the outline lies within two pixels of the mask's rectangle
+        display_->draw_outline(0, 0, fb_w_, fb_h_, m.x0 - 2, m.y0 - 2, m.x1 + 2, m.y1 + 2, orange);
     }
     if (profile) glFinish();
     auto tp2 = Clock::now();
@@ -341,7 +341,7 @@ void App::update_outline() {
     // A mask of an object that is no longer selected (or of a deleted one) is not shown.
     if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
     if (m != outline_mask_) {
-        if (m) display_->upload_mask(m->width, m->height, m->pixels.data());
+        if (m) display_->upload_mask(m->width, m->height, m->outline.data());
         else display_->upload_mask(0, 0, nullptr);
         outline_mask_ = std::move(m);
     }

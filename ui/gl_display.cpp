@@ -94,8 +94,6 @@ bool GlDisplay::init(std::string* error) {
     loc_dither_ = glGetUniformLocation(program_, "u_dither");
     loc_size_ = glGetUniformLocation(program_, "u_film_size");
     loc_mask_ = glGetUniformLocation(outline_program_, "u_mask");
-    loc_view_size_ = glGetUniformLocation(outline_program_, "u_view_size");
-    loc_radius_ = glGetUniformLocation(outline_program_, "u_radius");
     loc_color_ = glGetUniformLocation(outline_program_, "u_color");
     glGenVertexArrays(1, &vao_);
     glGenTextures(1, &texture_);
@@ -124,9 +122,16 @@ void GlDisplay::upload_mask(int width, int height, const uint8_t* mask) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
 }
 
-void GlDisplay::draw_outline(int x, int y, int w, int h, float radius_px, const float rgba[4]) const {
-    if (mask_w_ <= 0 || w <= 0 || h <= 0) return;
+void GlDisplay::draw_outline(int x, int y, int w, int h, int mx0, int my0, int mx1, int my1,
+                             const float rgba[4]) const {
+    if (mask_w_ <= 0 || w <= 0 || h <= 0 || mx0 >= mx1 || my0 >= my1) return;
+    // The rectangle in framebuffer pixels (GL rows run bottom-up), one pixel of margin.
+    const double sx = double(w) / mask_w_, sy = double(h) / mask_h_;
+    const int x0 = x + static_cast<int>(mx0 * sx) - 1, x1 = x + static_cast<int>(mx1 * sx + 0.999) + 1;
+    const int y1 = y + h - static_cast<int>(my0 * sy) + 1, y0 = y + h - static_cast<int>(my1 * sy + 0.999) - 1;
     glViewport(x, y, w, h);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x0, y0, x1 - x0, y1 - y0);
     glDisable(GL_DEPTH_TEST);
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -134,14 +139,13 @@ void GlDisplay::draw_outline(int x, int y, int w, int h, float radius_px, const 
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, mask_);
     glUniform1i(loc_mask_, 0);
-    glUniform2f(loc_view_size_, static_cast<float>(w), static_cast<float>(h));
-    glUniform1f(loc_radius_, radius_px);
     glUniform4f(loc_color_, rgba[0], rgba[1], rgba[2], rgba[3]);
     glBindVertexArray(vao_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
     glUseProgram(0);
     glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
 }
 
 void GlDisplay::upload(const FilmSnapshot& film) {

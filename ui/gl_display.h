@@ -28,13 +28,14 @@ public:
     void draw(int x, int y, int w, int h, const DisplaySettings& display);
     /// Runs the display shader over the film into the currently bound framebuffer at (x, y, w, h).
     void draw_direct(int x, int y, int w, int h, const DisplaySettings& display) const;
-    /// Uploads the selection mask (ui/selection_mask.h; width x height bytes, top row first);
-    /// a null `mask` removes it.
+    /// Uploads the selection outline's coverage (SelectionMaskImage::outline: width x height
+    /// bytes, top row first); a null `mask` removes it.
     void upload_mask(int width, int height, const uint8_t* mask);
     bool has_mask() const { return mask_w_ > 0; }
-    /// Draws the outline of the mask (shaders/outline.frag) blended over the viewport
-    /// (x, y, w, h) of the bound framebuffer; `radius_px` is half the line width.
-    void draw_outline(int x, int y, int w, int h, float radius_px, const float rgba[4]) const;
+    /// Draws the outline (shaders/outline.frag) stretched over the viewport (x, y, w, h) of the
+    /// bound framebuffer, blended, only inside the mask-pixel rectangle [mx0, mx1) x [my0, my1)
+    /// (top-down mask coordinates; a scissor keeps the pass cheap on software GL).
+    void draw_outline(int x, int y, int w, int h, int mx0, int my0, int mx1, int my1, const float rgba[4]) const;
     bool has_image() const { return tex_w_ > 0; }
     int image_width() const { return tex_w_; }
     int image_height() const { return tex_h_; }
@@ -48,7 +49,7 @@ private:
     int tex_w_ = 0, tex_h_ = 0;
     unsigned outline_program_ = 0, mask_ = 0;
     int mask_w_ = 0, mask_h_ = 0;
-    int loc_mask_ = -1, loc_view_size_ = -1, loc_radius_ = -1, loc_color_ = -1;
+    int loc_mask_ = -1, loc_color_ = -1;
     int loc_film_ = -1, loc_exposure_ = -1, loc_tonemap_ = -1, loc_dither_ = -1, loc_size_ = -1;
 };
 

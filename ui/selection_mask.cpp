@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "renderer/camera.h"
 
@@ -52,7 +53,27 @@ bool trace_selection_mask(const RenderScene& scene, const CameraDesc& camera, in
     out.y0 = y0;
     out.x1 = x1;
     out.y1 = y1;
+    out.outline = outline_of_mask(out.pixels, width, height);
     return true;
+}
+
+std::vector<uint8_t> outline_of_mask(const std::vector<uint8_t>& mask, int width, int height) {
+    std::vector<uint8_t> out(mask.size(), 0);
+    if (width <= 0 || height <= 0 || mask.size() != size_t(width) * size_t(height)) return out;
+    auto at = [&](int x, int y) {
+        return x >= 0 && y >= 0 && x < width && y < height && mask[size_t(y) * size_t(width) + size_t(x)] != 0;
+    };
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            if (at(x, y)) continue;
+            // Chebyshev distance to the mask: 1 gives the line, 2 its soft outer edge.
+            int d = 3;
+            for (int dy = -2; dy <= 2 && d > 1; ++dy)
+                for (int dx = -2; dx <= 2 && d > 1; ++dx)
+                    if (at(x + dx, y + dy)) d = std::min(d, std::max(std::abs(dx), std::abs(dy)));
+            if (d <= 2) out[size_t(y) * size_t(width) + size_t(x)] = d == 1 ? 255 : 110;
+        }
+    return out;
 }
 
 SelectionMask::SelectionMask(int nice) : nice_(nice) {

@@ -18,10 +18,12 @@
 namespace ptcr::ui {
 
 /// One computed mask: `pixels` (width x height, top row first) are 255 where the selected
-/// object is the first hit, else 0.
+/// object is the first hit, else 0; `outline` is 255 on the pixels just outside it (see
+/// outline_of_mask), what the display draws.
 struct SelectionMaskImage {
     int width = 0, height = 0;
     std::vector<uint8_t> pixels;
+    std::vector<uint8_t> outline;
     int object = -1;       ///< the object it shows
     CameraDesc camera;     ///< the view it was traced for
     const RenderScene* scene = nullptr;  ///< identity of the baked scene (not owned; compare only)
@@ -37,6 +39,12 @@ struct SelectionMaskImage {
 /// trace and returns false.
 bool trace_selection_mask(const RenderScene& scene, const CameraDesc& camera, int width, int height, int object,
                           SelectionMaskImage& out, const std::function<bool()>& cancelled = {});
+
+/// The outline of a mask, around the silhouette (the object itself stays uncovered): 255 on the
+/// pixels outside the mask with a mask pixel among their 8 neighbours, 110 on the next ring
+/// out (a soft edge), else 0. Edge detection here, once per mask, keeps the display pass one
+/// texture fetch per pixel.
+std::vector<uint8_t> outline_of_mask(const std::vector<uint8_t>& mask, int width, int height);
 
 class SelectionMask {
 public:

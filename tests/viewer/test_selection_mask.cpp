@@ -151,3 +151,33 @@ TEST_CASE("selection mask worker: traces off the caller's thread and follows the
     CHECK(worker.result() == nullptr);
     CHECK_FALSE(worker.busy());
 }
+
+TEST_CASE("selection outline: a ring just outside the mask, soft on its outer side", "[viewer][outline]") {
+    // A 3x3 block in a 9x9 image.
+    const int w = 9, h = 9;
+    std::vector<uint8_t> mask(w * h, 0);
+    for (int y = 3; y < 6; ++y)
+        for (int x = 3; x < 6; ++x) mask[y * w + x] = 255;
+    auto o = outline_of_mask(mask, w, h);
+    REQUIRE(o.size() == mask.size());
+    int line = 0, soft = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int d = std::max(std::max(3 - x, x - 5), std::max(3 - y, y - 5));  // distance to the block
+            const uint8_t v = o[y * w + x];
+            if (d <= 0) CHECK(v == 0);  // the object stays uncovered
+            else if (d == 1) CHECK(v == 255);
+            else if (d == 2) CHECK((v > 0 && v < 255));
+            else CHECK(v == 0);
+            line += v == 255;
+            soft += v > 0 && v < 255;
+        }
+    CHECK(line == 5 * 5 - 9);
+    CHECK(soft == 7 * 7 - 25);
+    // Traced masks carry their outline.
+    SceneDesc s;
+    s.add_object(sphere("ball", Vec3d(0.0), 1.0));
+    SelectionMaskImage m;
+    REQUIRE(trace_selection_mask(*bake(s), camera_at_z(5.0), 64, 64, 0, m));
+    CHECK(m.outline == outline_of_mask(m.pixels, 64, 64));
+}
