@@ -31,14 +31,7 @@ void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec,
     for (const MaterialDesc& m : s.materials)
         lit = lit || (emitters_light && max_component(m.emission) > 0.0f && !m.emissive_texture.present());
     if (lit) return;
-    s.background = BackgroundDesc{};
-    s.background.kind = BackgroundDesc::Kind::Sky;
-    s.background.color = Vec3(1.0f);
-    s.sun = SunDesc{};
-    s.sun.enabled = true;
-    s.sun.from_sky = true;
-    s.sun.elevation_deg = 40.0f;
-    s.sun.azimuth_deg = -35.0f;  // from +Z towards -X: the default view's front left
+    set_default_model_lighting(s);
     d.info({spec, 0}, "the scene has no lights: using a daylight sky and sun (--background replaces the sky with a constant colour)");
 }
 
@@ -48,6 +41,29 @@ std::string known_builtins() {
     return s;
 }
 }  // namespace
+
+void set_default_model_lighting(SceneDesc& s) {
+    s.background = BackgroundDesc{};
+    s.background.kind = BackgroundDesc::Kind::Sky;
+    s.background.color = Vec3(1.0f);
+    s.sun = SunDesc{};
+    s.sun.enabled = true;
+    s.sun.from_sky = true;
+    s.sun.elevation_deg = 40.0f;
+    s.sun.azimuth_deg = -35.0f;  // from +Z towards -X: the default view's front left
+}
+
+bool has_default_model_lighting(const SceneDesc& s) {
+    SceneDesc d;
+    set_default_model_lighting(d);
+    const BackgroundDesc &a = s.background, &b = d.background;
+    const SunDesc &u = s.sun, &v = d.sun;
+    return a.kind == b.kind && a.color == b.color && a.intensity == b.intensity && a.rotation_deg == b.rotation_deg &&
+           a.turbidity == b.turbidity && a.ground_albedo == b.ground_albedo && u.enabled == v.enabled &&
+           u.elevation_deg == v.elevation_deg && u.azimuth_deg == v.azimuth_deg &&
+           u.angular_diameter_deg == v.angular_diameter_deg && u.color == v.color && u.irradiance == v.irradiance &&
+           u.from_sky == v.from_sky;
+}
 
 void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene) {
     std::error_code ec;

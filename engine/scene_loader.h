@@ -17,6 +17,13 @@ struct LoadOptions {
     int gltf_scene = -1;  ///< glTF: which of the file's scenes; -1 = its default scene
 };
 
+/// The lighting given to a model file without any light (docs/import.md): the analytic daylight
+/// sky and its sun, from the front left and above of the default view.
+void set_default_model_lighting(SceneDesc& scene);
+/// True when the scene's background and sun are exactly that default: a user who sets another
+/// environment (an environment map, --env, --background) replaces the sun with the sky.
+bool has_default_model_lighting(const SceneDesc& scene);
+
 /// Records in every mesh of `scene` (just loaded from the model `file`) where it came from.
 void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene);
 

@@ -268,6 +268,10 @@ TEST_CASE("gltf: external buffer, data URI and GLB give the same scene", "[gltf]
         CHECK(r.scene->background.kind == BackgroundDesc::Kind::Sky);
         CHECK(r.scene->background.color == Vec3(1.0f));
         CHECK(r.scene->sun.enabled);
+        CHECK(has_default_model_lighting(*r.scene));
+        SceneDesc moved = *r.scene;  // an edited sun is the user's: kept when the map changes
+        moved.sun.elevation_deg += 1.0f;
+        CHECK_FALSE(has_default_model_lighting(moved));
         r.diagnostics = Diagnostics{};
         INFO(path << "\n" << all_text(r));
         REQUIRE(r.scene);

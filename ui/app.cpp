@@ -209,11 +209,14 @@ int App::run() {
         const SceneDesc& sc = doc_->scene();
         const int sel = doc_->selected();
         static const char* kBackgrounds[] = {"constant", "map", "sky"};
-        std::printf("scene: %zu objects, %zu materials, %zu lights, %s background; selected: %s%s\n",
+        std::printf("scene: %zu objects, %zu materials, %zu lights, %s background, sun %s; selected: %s%s\n",
                     sc.objects.size(), sc.materials.size(), sc.lights.size(),
-                    kBackgrounds[static_cast<int>(sc.background.kind)],
+                    kBackgrounds[static_cast<int>(sc.background.kind)], sc.sun.enabled ? "on" : "off",
                     sel >= 0 ? sc.objects[static_cast<size_t>(sel)].name.c_str() : "none",
                     outline_mask_ ? " (outlined)" : "");
+        if (outline_mask_)
+            std::printf("outline: %dx%d mask, traced in %.0f ms\n", outline_mask_->width, outline_mask_->height,
+                        outline_mask_->trace_ms);
     }
     return 0;
 }

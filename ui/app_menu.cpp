@@ -235,6 +235,11 @@ void App::poll_load() {
         } else {
             doc_->begin_edit("Environment map");
             SceneDesc& s = doc_->scene_for_edit();
+            // A model's default daylight goes with its sun: the map lights the scene alone.
+            if (has_default_model_lighting(s)) {
+                s.sun.enabled = false;
+                message("the default sun is off: the environment map lights the scene (Environment panel: Sun)");
+            }
             r.image->name = load_->path;
             s.background.kind = BackgroundDesc::Kind::Map;
             s.background.image = s.add_image(std::move(*r.image));

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 
 #include "renderer/camera.h"
@@ -134,7 +135,9 @@ void SelectionMask::worker_loop() {
                 std::lock_guard<std::mutex> l(mutex_);
                 return quit_ || request_.serial != job.serial;
             };
+            const auto t0 = std::chrono::steady_clock::now();
             ok = trace_selection_mask(*job.scene, job.camera, job.width, job.height, job.object, *img, cancelled);
+            img->trace_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         }
         lock.lock();
         if (request_.serial == job.serial) {

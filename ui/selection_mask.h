@@ -31,6 +31,7 @@ struct SelectionMaskImage {
     /// object is nowhere visible.
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     uint64_t serial = 0;   ///< bumped for every published mask
+    double trace_ms = 0.0; ///< how long the worker took (tracing and edge detection)
     bool empty() const { return x0 >= x1 || y0 >= y1; }
 };
 

@@ -5,7 +5,8 @@
 #   1. dropping a .glb and adding it grows the scene by its object;
 #   2. dropping a malformed .glb shows the error in the window and keeps the scene;
 #   3. dropping a .glb and replacing the scene with it, then an EXR environment map dropped with
-#      it, gives the model under that map; a model without lights alone gets the daylight sky;
+#      it, gives the model under that map alone (the default sun goes); a model without lights
+#      alone gets the daylight sky and sun;
 #   4. the selected object is outlined (orange pixels), and nothing is without a selection.
 # usage: drop.sh PTCR PNG_CHECK DATA_DIR. Exit 77 (ctest SKIP) without xvfb-run.
 set -u
@@ -45,11 +46,12 @@ expect bad out "^scene: $n objects"
 "$ptcr" render builtin:furnace -o "$out/env.exr" --width 32 --height 16 --spp 1 >/dev/null 2>&1 || fail "cannot make env.exr"
 view replace builtin:cornell --drop "$data/tetrahedron.glb" "$out/env.exr" --drop-answer replace --exit-after 4 \
     --screenshot "$out/plain.png"
-expect replace out "^scene: 1 objects, .* map background; selected: none"
+expect replace out "^scene: 1 objects, .* map background, sun off; selected: none"
+expect replace err "the default sun is off"
 "$check" "$out/plain.png" 800 600 color 255 158 31 30 0 20 || fail "replace: orange pixels without a selection"
 view model "$data/tetrahedron.glb" --exit-after 3
 expect model err "no lights: using a daylight sky and sun"
-expect model out "^scene: 1 objects, .* sky background"
+expect model out "^scene: 1 objects, .* sky background, sun on"
 
 # 4. The selection outline.
 view outline "$data/tetrahedron.glb" --select tetrahedron --exit-after 6 --screenshot "$out/outline.png"
