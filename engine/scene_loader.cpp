@@ -46,6 +46,9 @@ void set_default_model_lighting(SceneDesc& s) {
     s.background = BackgroundDesc{};
     s.background.kind = BackgroundDesc::Kind::Sky;
     s.background.color = Vec3(1.0f);
+    // Three times the physical sky against its sun: a soft fill, as in a studio, that lifts the
+    // shadows and gives glossy surfaces something bright to reflect.
+    s.background.intensity = 3.0f;
     s.sun = SunDesc{};
     s.sun.enabled = true;
     s.sun.from_sky = true;
