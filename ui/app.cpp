@@ -337,9 +337,18 @@ void App::sync_render() {
 // Asks the mask thread for the selection's mask in the current view (at half the framebuffer's
 // resolution) and uploads the newest one it finished. Never waits for it.
 void App::update_outline() {
-    const int sel = show_outline_ ? doc_->selected() : -1;
+    int sel = show_outline_ ? doc_->selected() : -1;
     auto scene = sel >= 0 ? ctrl_.baked_scene() : nullptr;
-    mask_.request(scene, cam_.camera(), std::max(1, fb_w_ / 2), std::max(1, fb_h_ / 2), sel);
+    int mw = std::max(1, fb_w_ / 2), mh = std::max(1, fb_h_ / 2);
+    if (scene && !rs_.use_bvh) {
+        // Brute force tests every primitive per ray: keep the mask to ~3e8 tests, or go without.
+        const double prims = double(scene->triangle_count() + scene->sphere_count()) + 1.0;
+        const double shrink = std::sqrt(std::max(1.0, double(mw) * double(mh) * prims / 3e8));
+        mw = static_cast<int>(mw / shrink);
+        mh = static_cast<int>(mh / shrink);
+        if (mw * mh < 4000) sel = -1;
+    }
+    mask_.request(sel >= 0 ? scene : nullptr, cam_.camera(), std::max(1, mw), std::max(1, mh), sel);
     auto m = mask_.result();
     // A mask of an object that is no longer selected (or of a deleted one) is not shown.
     if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();

@@ -86,6 +86,7 @@ void App::panel_help() {
         {"Arrows / RMB drag", "fly: look"}, {"P", "pause rendering"}, {"F1", "hide panels"},
         {"F12", "screenshot (PNG + EXR)"}, {"Ctrl+O / Ctrl+S", "open / save (.json)"},
         {"Esc", "leave fly mode, deselect, or quit"},
+        {"Drop .gltf .glb .obj .json .scn", "add to or replace the scene"}, {"Drop .hdr / .exr", "environment map"},
     };
     if (ImGui::BeginTable("keys", 2)) {
         for (const auto& r : rows) {

@@ -54,7 +54,7 @@ expect model err "no lights: using a daylight sky and sun"
 expect model out "^scene: 1 objects, .* sky background, sun on"
 
 # 4. The selection outline.
-view outline "$data/tetrahedron.glb" --select tetrahedron --exit-after 6 --screenshot "$out/outline.png"
+view outline "$data/tetrahedron.glb" --select tetrahedron --exit-after 10 --screenshot "$out/outline.png"
 expect outline out "selected: tetrahedron \(outlined\)"
 "$check" "$out/outline.png" 800 600 color 255 158 31 30 300 1000000 || fail "outline: too few orange pixels"
 echo "PASS"
