@@ -350,8 +350,11 @@ void App::update_outline() {
     }
     mask_.request(sel >= 0 ? scene : nullptr, cam_.camera(), std::max(1, mw), std::max(1, mh), sel);
     auto m = mask_.result();
-    // A mask of an object that is no longer selected (or of a deleted one) is not shown.
+    // A mask of an object that is no longer selected (or of a deleted one) is not shown, nor one
+    // of a view left more than a moment ago (orbiting a heavy mesh: the trace lags the camera).
     if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
+    if (m && !same_camera(m->camera, cam_.camera()) && Clock::now() - m->requested > std::chrono::milliseconds(200))
+        m.reset();
     if (m != outline_mask_) {
         if (m) display_->upload_mask(m->width, m->height, m->outline.data());
         else display_->upload_mask(0, 0, nullptr);

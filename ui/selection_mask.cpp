@@ -101,6 +101,7 @@ void SelectionMask::request(std::shared_ptr<const RenderScene> scene, const Came
     r.width = width;
     r.height = height;
     r.object = object;
+    r.time = std::chrono::steady_clock::now();
     ++r.serial;
     if (object < 0 || !r.scene) {
         result_.reset();  // nothing selected: no outline at once
@@ -130,23 +131,27 @@ void SelectionMask::worker_loop() {
         auto img = std::make_shared<SelectionMaskImage>();
         bool ok = false;
         if (job.scene && job.object >= 0) {
-            // A newer request abandons this trace (checked once per row).
+            // Another object, scene or size abandons this trace (checked once per row); a new
+            // view waits for it.
             auto cancelled = [&] {
                 std::lock_guard<std::mutex> l(mutex_);
-                return quit_ || request_.serial != job.serial;
+                const Request& r = request_;
+                return quit_ || r.object != job.object || r.scene != job.scene || r.width != job.width ||
+                       r.height != job.height;
             };
             const auto t0 = std::chrono::steady_clock::now();
             ok = trace_selection_mask(*job.scene, job.camera, job.width, job.height, job.object, *img, cancelled);
             img->trace_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         }
         lock.lock();
-        if (request_.serial == job.serial) {
-            done_serial_ = job.serial;
-            if (ok) {
+        if (ok) {
+            img->requested = job.time;
+            if (request_.object == job.object) {  // a view of what is still selected
                 img->serial = ++published_;
                 result_ = std::move(img);
             }
         }
+        if (request_.serial == job.serial) done_serial_ = job.serial;
     }
 }
 

@@ -4,6 +4,7 @@
 // a low-priority thread of its own (one ray per pixel), so the UI thread never waits for it; the
 // display shader edge-detects the mask into a silhouette outline (shaders/outline.frag).
 // GL-free: it lives in ptcr_view_core and is unit tested without a display.
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -32,6 +33,7 @@ struct SelectionMaskImage {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     uint64_t serial = 0;   ///< bumped for every published mask
     double trace_ms = 0.0; ///< how long the worker took (tracing and edge detection)
+    std::chrono::steady_clock::time_point requested;  ///< when its view was asked for
     bool empty() const { return x0 >= x1 || y0 >= y1; }
 };
 
@@ -56,7 +58,9 @@ public:
     SelectionMask& operator=(const SelectionMask&) = delete;
 
     /// Asks for the mask of `object` (-1: none) in `scene` seen by `camera` at width x height.
-    /// Cheap when nothing changed; a changed request cancels the running trace.
+    /// Cheap when nothing changed. Another object, scene or size cancels the running trace; a
+    /// camera move does not (while orbiting, a trace slower than a frame would never finish):
+    /// the newest view is traced next.
     void request(std::shared_ptr<const RenderScene> scene, const CameraDesc& camera, int width, int height,
                  int object);
     /// The newest finished mask (nullptr before the first, or after a request with object -1).
@@ -70,6 +74,7 @@ private:
         CameraDesc camera;
         int width = 0, height = 0, object = -1;
         uint64_t serial = 0;
+        std::chrono::steady_clock::time_point time;
     };
     void worker_loop();
 

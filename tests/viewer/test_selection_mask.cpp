@@ -146,6 +146,13 @@ TEST_CASE("selection mask worker: traces off the caller's thread and follows the
     CHECK(b->object == 1);
     CHECK(b->x0 >= 60);
     CHECK(b->serial > a->serial);
+    // Camera moves in quick succession (orbiting): the last view is traced in the end.
+    for (int i = 1; i <= 5; ++i) worker.request(scene, camera_at_z(5.0 + i), 120, 80, 1);
+    REQUIRE(wait());
+    auto c = worker.result();
+    REQUIRE(c);
+    CHECK(c->camera.position == camera_at_z(10.0).position);
+    CHECK(c->object == 1);
     // Nothing selected: no mask, at once.
     worker.request(scene, camera_at_z(5.0), 120, 80, -1);
     CHECK(worker.result() == nullptr);
