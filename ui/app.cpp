@@ -339,7 +339,15 @@ void App::sync_render() {
 void App::update_outline() {
     int sel = show_outline_ ? doc_->selected() : -1;
     auto scene = sel >= 0 ? ctrl_.baked_scene() : nullptr;
-    int mw = std::max(1, fb_w_ / 2), mh = std::max(1, fb_h_ / 2);
+    // Half the framebuffer's resolution; a quarter while the view moves, so that the outline
+    // keeps up with an orbit (coarser, like the render's preview).
+    const CameraDesc view = cam_.camera();
+    if (!same_camera(view, outline_camera_)) {
+        outline_camera_ = view;
+        outline_camera_changed_ = Clock::now();
+    }
+    const bool moving = Clock::now() - outline_camera_changed_ < std::chrono::milliseconds(300);
+    int mw = std::max(1, fb_w_ / (moving ? 4 : 2)), mh = std::max(1, fb_h_ / (moving ? 4 : 2));
     if (scene && !rs_.use_bvh) {
         // Brute force tests every primitive per ray: keep the mask to ~3e8 tests, or go without.
         const double prims = double(scene->triangle_count() + scene->sphere_count()) + 1.0;
@@ -348,12 +356,12 @@ void App::update_outline() {
         mh = static_cast<int>(mh / shrink);
         if (mw * mh < 4000) sel = -1;
     }
-    mask_.request(sel >= 0 ? scene : nullptr, cam_.camera(), std::max(1, mw), std::max(1, mh), sel);
+    mask_.request(sel >= 0 ? scene : nullptr, view, std::max(1, mw), std::max(1, mh), sel);
     auto m = mask_.result();
     // A mask of an object that is no longer selected (or of a deleted one) is not shown, nor one
     // of a view left more than a moment ago (orbiting a heavy mesh: the trace lags the camera).
     if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
-    if (m && !same_camera(m->camera, cam_.camera()) && Clock::now() - m->requested > std::chrono::milliseconds(200))
+    if (m && !same_camera(m->camera, view) && Clock::now() - m->requested > std::chrono::milliseconds(200))
         m.reset();
     if (m != outline_mask_) {
         if (m) display_->upload_mask(m->width, m->height, m->outline.data());

@@ -140,6 +140,8 @@ private:
     bool show_outline_ = true;
     SelectionMask mask_{5};  ///< the selection outline's mask, traced off the UI thread
     std::shared_ptr<const SelectionMaskImage> outline_mask_;  ///< uploaded to display_
+    CameraDesc outline_camera_;  ///< the view last seen by update_outline, and since when
+    std::chrono::steady_clock::time_point outline_camera_changed_;
     Panels panels_;
 
     uint64_t seen_version_ = ~uint64_t(0);

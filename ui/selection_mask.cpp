@@ -131,13 +131,11 @@ void SelectionMask::worker_loop() {
         auto img = std::make_shared<SelectionMaskImage>();
         bool ok = false;
         if (job.scene && job.object >= 0) {
-            // Another object, scene or size abandons this trace (checked once per row); a new
-            // view waits for it.
+            // Another object or scene abandons this trace (checked once per row); a new view or
+            // size waits for it.
             auto cancelled = [&] {
                 std::lock_guard<std::mutex> l(mutex_);
-                const Request& r = request_;
-                return quit_ || r.object != job.object || r.scene != job.scene || r.width != job.width ||
-                       r.height != job.height;
+                return quit_ || request_.object != job.object || request_.scene != job.scene;
             };
             const auto t0 = std::chrono::steady_clock::now();
             ok = trace_selection_mask(*job.scene, job.camera, job.width, job.height, job.object, *img, cancelled);

@@ -58,9 +58,9 @@ public:
     SelectionMask& operator=(const SelectionMask&) = delete;
 
     /// Asks for the mask of `object` (-1: none) in `scene` seen by `camera` at width x height.
-    /// Cheap when nothing changed. Another object, scene or size cancels the running trace; a
-    /// camera move does not (while orbiting, a trace slower than a frame would never finish):
-    /// the newest view is traced next.
+    /// Cheap when nothing changed. Another object or scene cancels the running trace; a camera
+    /// move or a new size does not (while orbiting, a trace slower than a frame would never
+    /// finish): the newest view is traced next.
     void request(std::shared_ptr<const RenderScene> scene, const CameraDesc& camera, int width, int height,
                  int object);
     /// The newest finished mask (nullptr before the first, or after a request with object -1).
