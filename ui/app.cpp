@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "engine/editor/manipulate.h"
@@ -382,6 +383,18 @@ void App::draw_overlay() {
         const float y = std::max(22.0f, static_cast<float>(m.y0) * sy - 18.0f);
         dl->AddText(ImVec2(x + 1.0f, y + 1.0f), IM_COL32(0, 0, 0, 160), name.c_str());
         dl->AddText(ImVec2(x, y), IM_COL32(255, 170, 40, 240), name.c_str());
+    }
+    // Until the first image of a new scene is shown, say why the view is empty or old.
+    // (A document's versions carry its generation in the top bits; edits re-bake silently.)
+    uint64_t baked_version = 0;
+    const bool baked_new = ctrl_.baked_scene(&baked_version) && (baked_version >> 40) == doc_generation_;
+    if ((load_ && load_->mode != LoadJob::Mode::Environment) || (!baked_new && !ctrl_.bake_diagnostics().has_errors())) {
+        const std::string what = load_ ? "loading " + std::filesystem::path(load_->path).filename().string() + " ..."
+                                       : std::string("preparing the scene ...");
+        const ImVec2 size = ImGui::CalcTextSize(what.c_str());
+        const ImVec2 at(0.5f * (static_cast<float>(win_w_) - size.x), 0.5f * static_cast<float>(win_h_));
+        dl->AddRectFilled(ImVec2(at.x - 10, at.y - 6), ImVec2(at.x + size.x + 10, at.y + size.y + 6), IM_COL32(0, 0, 0, 150), 4.0f);
+        dl->AddText(at, IM_COL32(230, 230, 230, 255), what.c_str());
     }
     if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
     if (fly_mode_)
