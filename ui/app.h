@@ -105,6 +105,8 @@ private:
     void run_startup_actions();
     void poll_load();
     void start_queued_load();
+    /// Places (and, when far out of scale, sizes) a model about to be imported; see app_menu.cpp.
+    std::string fit_import(SceneDesc& model) const;
     /// `render_copy`, when given, is an identical copy of `scene` to bake (saves a copy here).
     void replace_document(SceneDesc scene, const std::string& path,
                           std::shared_ptr<const SceneDesc> render_copy = nullptr);

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
+#include "engine/editor/manipulate.h"
 #include "ui/app.h"
 #include "ui/screenshot.h"
 
@@ -261,8 +264,9 @@ void App::poll_load() {
         message(load_->path + ": not loaded; the current scene is unchanged", true);
         if (initial_load_) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
     } else if (load_->mode == LoadJob::Mode::Import) {
+        const std::string placed = fit_import(*r.scene);
         auto added = doc_->import_scene(std::move(*r.scene));
-        message("imported " + std::to_string(added.size()) + " objects from " + load_->path);
+        message("imported " + std::to_string(added.size()) + " objects from " + load_->path + placed);
     } else {
         const bool builtin = load_->path.rfind("builtin:", 0) == 0;
         replace_document(std::move(*r.scene), builtin ? std::string() : load_->path, std::move(loaded.render_copy));
@@ -278,6 +282,32 @@ void App::start_queued_load() {
     auto [path, mode] = queued_loads_.front();
     queued_loads_.pop_front();
     start_load(path, mode);
+}
+
+// An imported model goes where the user looks: its centre on the orbit target and, when it is
+// far out of scale with the scene (a 2 m helmet in a 0.55 m Cornell box, a 6 cm avocado in a
+// room), scaled uniformly to half the scene's size. Done to the loaded copy, so the import stays
+// one undo step. Returns the note for the message ("" when the scene is empty).
+std::string App::fit_import(SceneDesc& model) const {
+    const Aabb3d scene_box = scene_world_bounds(doc_->scene());
+    const Aabb3d box = scene_world_bounds(model, false);
+    if (scene_box.empty() || box.empty()) return "";
+    auto extent = [](const Aabb3d& b) {
+        const Vec3d e = b.hi - b.lo;
+        return std::max(e.x, std::max(e.y, e.z));
+    };
+    const double have = extent(box), want = extent(scene_box);
+    if (!(have > 0.0) || !(want > 0.0) || !std::isfinite(have) || !std::isfinite(want)) return "";
+    double k = 1.0;
+    if (have > want || have < 0.1 * want) k = 0.5 * want / have;
+    const Vec3d centre = 0.5 * (box.lo + box.hi);
+    const Mat4d t = translation_matrix(cam_.target()) * scale_matrix(Vec3d(k)) * translation_matrix(-centre);
+    for (ObjectDesc& o : model.objects) o.transform = t * o.transform;
+    for (LightDesc& l : model.lights) l.transform = t * l.transform;
+    char note[160];
+    if (k != 1.0) std::snprintf(note, sizeof note, ", scaled by %.3g to fit the scene and centred on the view", k);
+    else std::snprintf(note, sizeof note, ", centred on the view");
+    return note;
 }
 
 void App::save_as(const std::string& path) {

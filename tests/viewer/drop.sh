@@ -2,7 +2,8 @@
 # Drag and drop without a person: `ptcr view --drop FILE` puts files through the window's drop
 # handler once the first scene is loaded (--drop-answer answers the "add or replace" dialog).
 # Checks, under Xvfb:
-#   1. dropping a .glb and adding it grows the scene by its object;
+#   1. dropping a .glb and adding it grows the scene by its object, sized to the scene (a 1.8 m
+#      model in the 0.56 m Cornell box: scaled by 0.5 x 0.56 / 1.8);
 #   2. dropping a malformed .glb shows the error in the window and keeps the scene;
 #   3. dropping a .glb and replacing the scene with it, then an EXR environment map dropped with
 #      it, gives the model under that map alone (the default sun goes); a model without lights
@@ -32,7 +33,7 @@ n=$("$ptcr" info builtin:cornell | awk '/^objects/ {print $2}')
 
 # 1. Add a model to the scene.
 view add builtin:cornell --drop "$data/tetrahedron.glb" --drop-answer add --exit-after 4
-expect add err "imported 1 objects from .*tetrahedron.glb"
+expect add err "imported 1 objects from .*tetrahedron.glb, scaled by 0.15[0-9]* to fit the scene"
 expect add out "^scene: $((n + 1)) objects"
 
 # 2. A malformed file: the loader's message, in the window too (the messages panel's red text).
