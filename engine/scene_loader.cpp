@@ -17,17 +17,22 @@ namespace ptcr {
 namespace {
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 
-// Model files often come without any light: preview them under a uniform white environment
-// rather than render black.
-void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec) {
+// Model files often come without any light. A uniform environment would be a furnace: a white
+// model vanishes into it and smooth dielectrics and metals reflect nothing but a flat colour.
+// They are shown in daylight instead: the analytic sky (a blue zenith, a bright horizon, a grey
+// ground below it) and its sun from the front left and above of the default view (which looks
+// along -Z), so shading, shadows and reflections read (docs/import.md).
+// `emitters_light`: untextured emitters count as light sources (OBJ, .scn: the Cornell box's
+// lamp); in glTF, whose lights are KHR_lights_punctual, emission is a glow on a lit model.
+void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec, bool emitters_light) {
     bool lit = !s.lights.empty() || max_component(s.background.color) > 0.0f || s.sun.enabled ||
                s.background.kind != BackgroundDesc::Kind::Constant;
-    // Untextured emitters are light sources; emissive textures (glowing details) are not.
+    // Emissive textures (glowing details) are never light sources.
     for (const MaterialDesc& m : s.materials)
-        lit = lit || (max_component(m.emission) > 0.0f && !m.emissive_texture.present());
+        lit = lit || (emitters_light && max_component(m.emission) > 0.0f && !m.emissive_texture.present());
     if (lit) return;
-    s.background.color = Vec3(1.0f);
-    d.info({spec, 0}, "the scene has no lights: using a uniform white environment (--background sets another)");
+    set_default_model_lighting(s);
+    d.info({spec, 0}, "the scene has no lights: using a daylight sky and sun (--background replaces the sky with a constant colour)");
 }
 
 std::string known_builtins() {
@@ -36,6 +41,32 @@ std::string known_builtins() {
     return s;
 }
 }  // namespace
+
+void set_default_model_lighting(SceneDesc& s) {
+    s.background = BackgroundDesc{};
+    s.background.kind = BackgroundDesc::Kind::Sky;
+    s.background.color = Vec3(1.0f);
+    // Three times the physical sky against its sun: a soft fill, as in a studio, that lifts the
+    // shadows and gives glossy surfaces something bright to reflect.
+    s.background.intensity = 3.0f;
+    s.sun = SunDesc{};
+    s.sun.enabled = true;
+    s.sun.from_sky = true;
+    s.sun.elevation_deg = 40.0f;
+    s.sun.azimuth_deg = -35.0f;  // from +Z towards -X: the default view's front left
+}
+
+bool has_default_model_lighting(const SceneDesc& s) {
+    SceneDesc d;
+    set_default_model_lighting(d);
+    const BackgroundDesc &a = s.background, &b = d.background;
+    const SunDesc &u = s.sun, &v = d.sun;
+    return a.kind == b.kind && a.color == b.color && a.intensity == b.intensity && a.rotation_deg == b.rotation_deg &&
+           a.turbidity == b.turbidity && a.ground_albedo == b.ground_albedo && u.enabled == v.enabled &&
+           u.elevation_deg == v.elevation_deg && u.azimuth_deg == v.azimuth_deg &&
+           u.angular_diameter_deg == v.angular_diameter_deg && u.color == v.color && u.irradiance == v.irradiance &&
+           u.from_sky == v.from_sky;
+}
 
 void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene) {
     std::error_code ec;
@@ -73,12 +104,12 @@ LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
         gopt.scene = options.gltf_scene;
         r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec, gopt);
         if (r.scene) tag_mesh_sources(*r.scene, spec, ext == ".obj" ? -1 : options.gltf_scene);
-        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec, ext == ".obj");
         return r;
     }
     if (ext == ".scn") {  // PTCR 2.0 scenes
         r = load_scn(spec);
-        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec);
+        if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec, true);
         return r;
     }
     // The native format stores its own background: no default lighting is added.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "engine/editor/manipulate.h"
@@ -206,6 +207,17 @@ int App::run() {
         std::printf("viewer: UI frame work (after 10 warm-up frames; frame-rate cap %d) %s; last bake %.2f s; %llu spp, %.2f Mrays/s\n",
                     fps_cap_, times_.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
         if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
+        const SceneDesc& sc = doc_->scene();
+        const int sel = doc_->selected();
+        static const char* kBackgrounds[] = {"constant", "map", "sky"};
+        std::printf("scene: %zu objects, %zu materials, %zu lights, %s background, sun %s; selected: %s%s\n",
+                    sc.objects.size(), sc.materials.size(), sc.lights.size(),
+                    kBackgrounds[static_cast<int>(sc.background.kind)], sc.sun.enabled ? "on" : "off",
+                    sel >= 0 ? sc.objects[static_cast<size_t>(sel)].name.c_str() : "none",
+                    outline_mask_ ? " (outlined)" : "");
+        if (outline_mask_)
+            std::printf("outline: %dx%d mask, traced in %.0f ms\n", outline_mask_->width, outline_mask_->height,
+                        outline_mask_->trace_ms);
     }
     return 0;
 }
@@ -213,6 +225,16 @@ int App::run() {
 void App::frame() {
     t_frame_begin_ = Clock::now();
     poll_load();
+    if (!startup_done_ && !initial_load_ && !load_) run_startup_actions();
+    if (startup_done_ && !select_done_ && !load_ && queued_loads_.empty()) {
+        select_done_ = true;
+        if (!opt_.select.empty()) {
+            const auto& objs = doc_->scene().objects;
+            auto it = std::find_if(objs.begin(), objs.end(), [&](const ObjectDesc& o) { return o.name == opt_.select; });
+            if (it != objs.end()) doc_->select(static_cast<int>(it - objs.begin()));
+            else message("--select: no object named '" + opt_.select + "'", true);
+        }
+    }
     const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin_).count();
 
     ImGui_ImplOpenGL3_NewFrame();
@@ -251,6 +273,11 @@ void App::frame() {
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     display_->draw(0, 0, fb_w_, fb_h_, disp_);
+    if (outline_mask_ && display_->has_image()) {
+        static const float orange[4] = {1.0f, 0.62f, 0.12f, 1.0f};
+        const auto& m = *outline_mask_;  // the outline lies within two pixels of the mask's rectangle
+        display_->draw_outline(0, 0, fb_w_, fb_h_, m.x0 - 2, m.y0 - 2, m.x1 + 2, m.y1 + 2, orange);
+    }
     if (profile) glFinish();
     auto tp2 = Clock::now();
     ImGui::Render();
@@ -305,37 +332,69 @@ void App::sync_render() {
         shown_serial_ = img.serial;
         shown_preview_ = img.preview;
     }
+    update_outline();
 }
 
-// The selection outline: the selected object's world bounds projected to the screen.
+// Asks the mask thread for the selection's mask in the current view (at half the framebuffer's
+// resolution) and uploads the newest one it finished. Never waits for it.
+void App::update_outline() {
+    int sel = show_outline_ ? doc_->selected() : -1;
+    auto scene = sel >= 0 ? ctrl_.baked_scene() : nullptr;
+    // Half the framebuffer's resolution; a quarter while the view moves, so that the outline
+    // keeps up with an orbit (coarser, like the render's preview).
+    const CameraDesc view = cam_.camera();
+    if (!same_camera(view, outline_camera_)) {
+        outline_camera_ = view;
+        outline_camera_changed_ = Clock::now();
+    }
+    const bool moving = Clock::now() - outline_camera_changed_ < std::chrono::milliseconds(300);
+    int mw = std::max(1, fb_w_ / (moving ? 4 : 2)), mh = std::max(1, fb_h_ / (moving ? 4 : 2));
+    if (scene && !rs_.use_bvh) {
+        // Brute force tests every primitive per ray: keep the mask to ~3e8 tests, or go without.
+        const double prims = double(scene->triangle_count() + scene->sphere_count()) + 1.0;
+        const double shrink = std::sqrt(std::max(1.0, double(mw) * double(mh) * prims / 3e8));
+        mw = static_cast<int>(mw / shrink);
+        mh = static_cast<int>(mh / shrink);
+        if (mw * mh < 4000) sel = -1;
+    }
+    mask_.request(sel >= 0 ? scene : nullptr, view, std::max(1, mw), std::max(1, mh), sel);
+    auto m = mask_.result();
+    // A mask of an object that is no longer selected (or of a deleted one) is not shown, nor one
+    // of a view left more than a moment ago (orbiting a heavy mesh: the trace lags the camera).
+    if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
+    if (m && !same_camera(m->camera, view) && Clock::now() - m->requested > std::chrono::milliseconds(200))
+        m.reset();
+    if (m != outline_mask_) {
+        if (m) display_->upload_mask(m->width, m->height, m->outline.data());
+        else display_->upload_mask(0, 0, nullptr);
+        outline_mask_ = std::move(m);
+    }
+}
+
+// The selection outline itself is drawn in GL from the mask (frame()); here only the name.
 void App::draw_overlay() {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    const int sel = doc_->selected();
-    if (show_outline_ && sel >= 0) {
-        Aabb3d b = object_world_bounds(doc_->scene(), sel);
-        if (!b.empty() && win_w_ > 0 && win_h_ > 0) {
-            ViewBasis v = view_basis(cam_.camera(), double(win_w_) / double(win_h_));
-            ImVec2 lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
-            bool behind = false;
-            ImVec2 pts[8];
-            for (int i = 0; i < 8; ++i) {
-                Vec3d p = project(v, b.corner(i));
-                if (p.z <= 0.0) behind = true;
-                pts[i] = ImVec2(static_cast<float>((p.x + 1.0) * 0.5 * win_w_), static_cast<float>((1.0 - p.y) * 0.5 * win_h_));
-                lo = ImVec2(std::min(lo.x, pts[i].x), std::min(lo.y, pts[i].y));
-                hi = ImVec2(std::max(hi.x, pts[i].x), std::max(hi.y, pts[i].y));
-            }
-            if (!behind) {
-                const ImU32 col = IM_COL32(255, 170, 40, 230);
-                // The box's 12 edges, then its screen rectangle, lightly.
-                static const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                                                 {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-                for (const auto& e : edges) dl->AddLine(pts[e[0]], pts[e[1]], col, 1.5f);
-                dl->AddRect(lo, hi, IM_COL32(255, 170, 40, 90), 0.0f, 0, 1.0f);
-                const std::string& name = doc_->scene().objects[static_cast<size_t>(sel)].name;
-                dl->AddText(ImVec2(lo.x, lo.y - 16.0f), col, name.c_str());
-            }
-        }
+    if (outline_mask_ && !outline_mask_->empty() && win_w_ > 0 && win_h_ > 0) {
+        const auto& m = *outline_mask_;
+        const float sx = static_cast<float>(win_w_) / static_cast<float>(m.width);
+        const float sy = static_cast<float>(win_h_) / static_cast<float>(m.height);
+        const std::string& name = doc_->scene().objects[static_cast<size_t>(m.object)].name;
+        const float x = std::max(4.0f, static_cast<float>(m.x0) * sx);
+        const float y = std::max(22.0f, static_cast<float>(m.y0) * sy - 18.0f);
+        dl->AddText(ImVec2(x + 1.0f, y + 1.0f), IM_COL32(0, 0, 0, 160), name.c_str());
+        dl->AddText(ImVec2(x, y), IM_COL32(255, 170, 40, 240), name.c_str());
+    }
+    // Until the first image of a new scene is shown, say why the view is empty or old.
+    // (A document's versions carry its generation in the top bits; edits re-bake silently.)
+    uint64_t baked_version = 0;
+    const bool baked_new = ctrl_.baked_scene(&baked_version) && (baked_version >> 40) == doc_generation_;
+    if ((load_ && load_->mode != LoadJob::Mode::Environment) || (!baked_new && !ctrl_.bake_diagnostics().has_errors())) {
+        const std::string what = load_ ? "loading " + std::filesystem::path(load_->path).filename().string() + " ..."
+                                       : std::string("preparing the scene ...");
+        const ImVec2 size = ImGui::CalcTextSize(what.c_str());
+        const ImVec2 at(0.5f * (static_cast<float>(win_w_) - size.x), 0.5f * static_cast<float>(win_h_));
+        dl->AddRectFilled(ImVec2(at.x - 10, at.y - 6), ImVec2(at.x + size.x + 10, at.y + size.y + 6), IM_COL32(0, 0, 0, 150), 4.0f);
+        dl->AddText(at, IM_COL32(230, 230, 230, 255), what.c_str());
     }
     if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
     if (fly_mode_)

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
+#include "engine/editor/manipulate.h"
 #include "ui/app.h"
 #include "ui/screenshot.h"
 
@@ -128,28 +131,43 @@ void App::draw_modals() {
     if (ask_drop_mode_) {
         ImGui::OpenPopup("Dropped scene");
         ask_drop_mode_ = false;
+        drop_dialog_open_ = true;
     }
     if (ImGui::BeginPopupModal("Dropped scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::Text("%s", pending_drops_.empty() ? "" : pending_drops_.front().c_str());
-        ImGui::Text("Add it to the current scene, or replace the scene?");
+        for (const std::string& p : pending_drops_) ImGui::TextUnformatted(p.c_str());
+        for (const std::string& p : pending_env_drops_) ImGui::TextDisabled("then the environment map %s", p.c_str());
+        ImGui::TextUnformatted(pending_drops_.size() > 1 ? "Add them to the current scene, or replace the scene (with the first, adding the others)?"
+                                              : "Add it to the current scene, or replace the scene?");
         bool done = false;
         if (ImGui::Button("Add to scene")) {
-            start_load(pending_drops_.front(), LoadJob::Mode::Import);
+            answer_drop(LoadJob::Mode::Import);
             done = true;
         }
         ImGui::SameLine();
         if (ImGui::Button("Replace")) {
-            start_load(pending_drops_.front(), LoadJob::Mode::Replace);
+            answer_drop(LoadJob::Mode::Replace);
             done = true;
         }
         ImGui::SameLine();
-        if (ImGui::Button("Cancel")) done = true;
-        if (done) {
+        if (ImGui::Button("Cancel")) {
             pending_drops_.clear();
+            pending_env_drops_.clear();
+            done = true;
+        }
+        if (done) {
             ImGui::CloseCurrentPopup();
+            drop_dialog_open_ = false;
         }
         ImGui::EndPopup();
     }
+}
+
+void App::answer_drop(LoadJob::Mode mode) {
+    for (size_t i = 0; i < pending_drops_.size(); ++i)
+        start_load(pending_drops_[i], i == 0 ? mode : LoadJob::Mode::Import);
+    for (const std::string& p : pending_env_drops_) start_load(p, LoadJob::Mode::Environment);
+    pending_drops_.clear();
+    pending_env_drops_.clear();
 }
 
 void App::request_quit() {
@@ -157,23 +175,39 @@ void App::request_quit() {
     else quit_ = true;
 }
 
+// Scene files wait for the "add or replace" answer (one dialog for everything dropped together);
+// environment maps dropped with them load after them (a replaced scene keeps the map), alone
+// at once. Anything else is reported and ignored.
 void App::on_drop(int count, const char** paths) {
+    if (!ask_drop_mode_ && !drop_dialog_open_) {
+        pending_drops_.clear();  // a new drop
+        pending_env_drops_.clear();
+    }
     for (int i = 0; i < count; ++i) {
         std::string p = paths[i];
-        if (has_ext(kEnvExts, p)) {
-            start_load(p, LoadJob::Mode::Environment);
-        } else if (has_ext(kSceneExts, p)) {
-            pending_drops_ = {p};
-            ask_drop_mode_ = true;
-        } else {
-            message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr)", true);
-        }
+        if (has_ext(kEnvExts, p)) pending_env_drops_.push_back(p);
+        else if (has_ext(kSceneExts, p)) pending_drops_.push_back(p);
+        else message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr); ignored", true);
+    }
+    if (pending_drops_.empty()) answer_drop(LoadJob::Mode::Import);  // only maps: no question
+    else if (opt_.drop_answer == "add") answer_drop(LoadJob::Mode::Import);
+    else if (opt_.drop_answer == "replace") answer_drop(LoadJob::Mode::Replace);
+    else ask_drop_mode_ = true;
+}
+
+void App::run_startup_actions() {
+    startup_done_ = true;
+    if (!opt_.drop.empty()) {
+        std::vector<const char*> paths;
+        for (const std::string& p : opt_.drop) paths.push_back(p.c_str());
+        on_drop(static_cast<int>(paths.size()), paths.data());
     }
 }
 
 void App::start_load(const std::string& path, LoadJob::Mode mode) {
     if (load_) {
-        message("still loading " + load_->path + "; try again when it is done", true);
+        queued_loads_.emplace_back(path, mode);
+        message("queued " + path + " (after " + load_->path + ")");
         return;
     }
     LoadJob job;
@@ -204,6 +238,11 @@ void App::poll_load() {
         } else {
             doc_->begin_edit("Environment map");
             SceneDesc& s = doc_->scene_for_edit();
+            // A model's default daylight goes with its sun: the map lights the scene alone.
+            if (has_default_model_lighting(s)) {
+                s.sun.enabled = false;
+                message("the default sun is off: the environment map lights the scene (Environment panel: Sun)");
+            }
             r.image->name = load_->path;
             s.background.kind = BackgroundDesc::Kind::Map;
             s.background.image = s.add_image(std::move(*r.image));
@@ -213,19 +252,21 @@ void App::poll_load() {
             message("environment map " + load_->path);
         }
         load_.reset();
+        start_queued_load();
         return;
     }
     if (!ready(load_->scene)) return;
     LoadedScene loaded = load_->scene.get();
     LoadResult& r = loaded.result;
-    for (const Diagnostic& d : r.diagnostics.all())
-        if (d.severity != Severity::Info) message(format_diagnostic(d), d.severity == Severity::Error);
+    // Notes too: "no lights: using a daylight sky" tells why the model looks as it does.
+    for (const Diagnostic& d : r.diagnostics.all()) message(format_diagnostic(d), d.severity == Severity::Error);
     if (!r.scene) {
         message(load_->path + ": not loaded; the current scene is unchanged", true);
         if (initial_load_) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
     } else if (load_->mode == LoadJob::Mode::Import) {
+        const std::string placed = fit_import(*r.scene);
         auto added = doc_->import_scene(std::move(*r.scene));
-        message("imported " + std::to_string(added.size()) + " objects from " + load_->path);
+        message("imported " + std::to_string(added.size()) + " objects from " + load_->path + placed);
     } else {
         const bool builtin = load_->path.rfind("builtin:", 0) == 0;
         replace_document(std::move(*r.scene), builtin ? std::string() : load_->path, std::move(loaded.render_copy));
@@ -233,6 +274,40 @@ void App::poll_load() {
     }
     initial_load_ = false;
     load_.reset();
+    start_queued_load();
+}
+
+void App::start_queued_load() {
+    if (load_ || queued_loads_.empty()) return;
+    auto [path, mode] = queued_loads_.front();
+    queued_loads_.pop_front();
+    start_load(path, mode);
+}
+
+// An imported model goes where the user looks: its centre on the orbit target and, when it is
+// far out of scale with the scene (a 2 m helmet in a 0.55 m Cornell box, a 6 cm avocado in a
+// room), scaled uniformly to half the scene's size. Done to the loaded copy, so the import stays
+// one undo step. Returns the note for the message ("" when the scene is empty).
+std::string App::fit_import(SceneDesc& model) const {
+    const Aabb3d scene_box = scene_world_bounds(doc_->scene());
+    const Aabb3d box = scene_world_bounds(model, false);
+    if (scene_box.empty() || box.empty()) return "";
+    auto extent = [](const Aabb3d& b) {
+        const Vec3d e = b.hi - b.lo;
+        return std::max(e.x, std::max(e.y, e.z));
+    };
+    const double have = extent(box), want = extent(scene_box);
+    if (!(have > 0.0) || !(want > 0.0) || !std::isfinite(have) || !std::isfinite(want)) return "";
+    double k = 1.0;
+    if (have > want || have < 0.1 * want) k = 0.5 * want / have;
+    const Vec3d centre = 0.5 * (box.lo + box.hi);
+    const Mat4d t = translation_matrix(cam_.target()) * scale_matrix(Vec3d(k)) * translation_matrix(-centre);
+    for (ObjectDesc& o : model.objects) o.transform = t * o.transform;
+    for (LightDesc& l : model.lights) l.transform = t * l.transform;
+    char note[160];
+    if (k != 1.0) std::snprintf(note, sizeof note, ", scaled by %.3g to fit the scene and centred on the view", k);
+    else std::snprintf(note, sizeof note, ", centred on the view");
+    return note;
 }
 
 void App::save_as(const std::string& path) {
