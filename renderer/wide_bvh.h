@@ -1,11 +1,12 @@
 #pragma once
-// A 4-wide BVH collapsed from the binary SAH tree (renderer/bvh.h). Nodes hold their four
-// child boxes as structure-of-arrays, tested at once with SSE2 (the x86-64 baseline, so no
-// -march flag is needed); leaves are packets of four triangles in a precomputed SoA layout,
-// tested with a vectorized copy of the watertight test of renderer/triangle.cpp that returns
-// the same t and barycentrics bit for bit. Spheres share the tree: their lanes go to a callback.
+// A 4- or 8-wide BVH collapsed from the binary SAH tree (renderer/bvh.h). Nodes hold their child
+// boxes as structure-of-arrays, tested at once: 4-wide nodes with SSE2 (the x86-64 baseline),
+// 8-wide nodes with AVX2, chosen at run time where the CPU has it (no -march flag is needed).
+// Leaves are packets of four triangles in a precomputed SoA layout, tested with a vectorized
+// copy of the watertight test of renderer/triangle.cpp that returns the same t and
+// barycentrics bit for bit. Spheres share the tree: their lanes go to a callback.
 // A scalar path does the same traversal one child and one lane at a time; it is what runs
-// without SSE2 and is selected explicitly by tests and benchmarks.
+// without SIMD and is selected explicitly by tests and benchmarks.
 #include <cstdint>
 #include <vector>
 
@@ -14,17 +15,22 @@
 
 namespace ptcr {
 
-struct alignas(16) WideNode {
-    float lo[3][4];         ///< child boxes, per axis then per child
-    float hi[3][4];
-    uint32_t child[4];      ///< inner: node index; leaf: kLeafBit | first packet; kEmpty
-    uint32_t packets[4];    ///< leaf: number of packets
+/// W child boxes per axis (SoA), then the children. 128 bytes for W = 4, 256 for W = 8.
+template <int W>
+struct alignas(64) WideNodeT {
+    float lo[3][W];         ///< child boxes, per axis then per child
+    float hi[3][W];
+    uint32_t child[W];      ///< inner: node index; leaf: kLeafBit | first packet; kEmpty
+    uint32_t packets[W];    ///< leaf: number of packets
     static constexpr uint32_t kLeafBit = 0x80000000u;
     static constexpr uint32_t kEmpty = 0xffffffffu;
 };
+using WideNode = WideNodeT<4>;
+using WideNode8 = WideNodeT<8>;
 static_assert(sizeof(WideNode) == 128);
+static_assert(sizeof(WideNode8) == 256);
 
-struct alignas(16) TriPacket {
+struct alignas(64) TriPacket {
     float v[9][4];          ///< p0.xyz, p1.xyz, p2.xyz of each lane
     uint32_t prim[4];       ///< primitive per lane; kNoPrim = empty lane
     uint32_t tri_mask[4];   ///< ~0u: a non-degenerate triangle (else degenerate, sphere or empty)
@@ -50,29 +56,55 @@ struct WideBvhStats {
     size_t nodes = 0, packets = 0, lanes_used = 0;
     double sah_cost = 0.0;  ///< node test = 1, packet test = 1, relative to the root area
     size_t bytes = 0;
+    int width = 0;          ///< children per node (4 or 8)
+};
+
+/// Node width of the wide tree. Auto: 8 (AVX2 traversal) where the CPU has AVX2, else 4 (SSE2).
+/// Eight on a CPU without AVX2 builds the 4-wide tree.
+enum class WideWidth : uint8_t { Auto, Four, Eight };
+
+struct WideBvhBuildOptions {
+    BvhBuildOptions binary;  ///< the binary SAH build that is collapsed
+    WideWidth width = WideWidth::Auto;
 };
 
 class WideBvh {
 public:
+    using BuildOptions = WideBvhBuildOptions;
+
     /// Collapses `binary` (built over triangles 0..ntri-1, then other primitives) into the wide
     /// tree. `tri_verts` holds three vertices per triangle.
-    void build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri);
+    void build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width = WideWidth::Auto);
+    /// Builds the binary tree over `bounds` (triangles first, then other primitives), collapses
+    /// it and drops it: the caller keeps only the wide tree.
+    void build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint32_t ntri,
+               const BuildOptions& options = {});
 
     /// Closest hit over t in (0, t_max); `scalar` forces the scalar path.
     bool intersect(const Ray& ray, float t_max, WideHit* hit, OtherPrimTest other = {},
                    bool scalar = false) const;
     /// True if anything is hit over t in (0, t_max).
     bool occluded(const Ray& ray, float t_max, OtherPrimTest other = {}, bool scalar = false) const;
+    /// Work of the closest-hit query intersect(ray, t_max): wide nodes visited plus primitives
+    /// tested (the BVH heat-map debug view).
+    uint32_t traversal_cost(const Ray& ray, float t_max, OtherPrimTest other = {}) const;
 
-    bool empty() const { return nodes_.empty(); }
+    bool empty() const { return width_ == 0; }
+    int width() const { return width_; }
+    /// The SIMD instruction set the non-scalar path of this tree uses: "AVX2", "SSE2" or "scalar".
+    const char* isa() const;
     WideBvhStats stats() const;
-    /// True when this build traverses with SSE2 (else only the scalar path exists).
+    /// True when this build traverses with SIMD (else only the scalar path exists).
     static bool has_simd();
+    /// True when the CPU runs the AVX2 path (8-wide nodes).
+    static bool cpu_has_avx2();
 
 private:
-    std::vector<WideNode> nodes_;
+    std::vector<WideNode> nodes4_;
+    std::vector<WideNode8> nodes8_;
     std::vector<TriPacket> packets_;
     uint32_t ntri_ = 0;
+    int width_ = 0;  ///< 0: empty
 };
 
 }  // namespace ptcr

@@ -1,10 +1,14 @@
-// The 4-wide SIMD BVH: the same closest hit as brute force, any-hit consistent with closest
-// hit, and the SSE2 path identical to the scalar path (prim, t and barycentrics, bit for bit).
+// The wide SIMD BVH: the same closest hit as brute force, any-hit consistent with closest hit,
+// and the SIMD paths identical to the scalar path (prim, t and barycentrics, bit for bit). Each
+// traversal path is forced in turn: 4-wide nodes (SSE2), 8-wide nodes (AVX2, where the CPU has
+// it), and the scalar path on either.
 #include <catch2/catch.hpp>
 
 #include "engine/mesh_shapes.h"
 #include "engine/scene_desc.h"
 #include "renderer/render_scene.h"
+#include "renderer/sphere.h"
+#include "renderer/triangle.h"
 #include "renderer/wide_bvh.h"
 #include "test_util.h"
 
@@ -115,7 +119,7 @@ TEST_CASE("Wide BVH any-hit agrees with the existence of a closest hit", "[bvh][
     }
 }
 
-TEST_CASE("Wide BVH: SSE2 and scalar traversal give bit-identical hits", "[bvh][wide][property]") {
+TEST_CASE("Wide BVH in a scene: SIMD and scalar traversal give bit-identical hits", "[bvh][wide][property]") {
     if (!WideBvh::has_simd()) { WARN("built without SSE2: only the scalar path exists"); return; }
     test::Rng rng(23);
     SceneDesc s = random_scene(rng, 3000, 15);
@@ -186,4 +190,243 @@ TEST_CASE("Wide BVH collapses the binary tree: every primitive in exactly one la
     REQUIRE(st.lanes_used == sc->bvh().prim_order().size());
     REQUIRE(st.nodes < sc->bvh().nodes().size() / 2);
     REQUIRE(st.sah_cost > 1.0);
+}
+
+// ---- WideBvh on its own, each traversal path forced ------------------------------------------
+namespace {
+
+// Triangles (three vertices each) then spheres, as RenderScene lays them out.
+struct Soup {
+    std::vector<Vec3> verts;
+    std::vector<SphereShape> spheres;
+    std::vector<Aabb> bounds;
+    uint32_t ntri = 0;
+};
+
+Soup random_soup(test::Rng& rng, int ntri, int nspheres) {
+    Soup s;
+    auto add = [&](Vec3 a, Vec3 b, Vec3 c) { s.verts.insert(s.verts.end(), {a, b, c}); };
+    for (int i = 0; i < ntri; ++i) {
+        Vec3 c = rng.in_box(-5, 5);
+        float size = i % 3 == 0 ? 0.05f : (i % 3 == 1 ? 0.5f : 2.0f);
+        Vec3 a = c + size * rng.in_box(-1, 1), b = c + size * rng.in_box(-1, 1), d = c + size * rng.in_box(-1, 1);
+        if (i % 17 == 0) b = a;                   // degenerate: repeated vertex
+        if (i % 19 == 0) d = a + 2.0f * (b - a);  // degenerate: collinear
+        add(a, b, d);
+    }
+    for (int y = -3; y < 3; ++y)  // a grid of unit squares in z = 0.5: shared, axis-aligned edges
+        for (int x = -3; x < 3; ++x) {
+            Vec3 p(float(x), float(y), 0.5f);
+            add(p, p + Vec3(1, 0, 0), p + Vec3(1, 1, 0));
+            add(p, p + Vec3(1, 1, 0), p + Vec3(0, 1, 0));
+        }
+    s.ntri = static_cast<uint32_t>(s.verts.size() / 3);
+    for (uint32_t t = 0; t < s.ntri; ++t) {
+        Aabb b;
+        for (int k = 0; k < 3; ++k) b.grow(s.verts[3 * t + uint32_t(k)]);
+        s.bounds.push_back(b);
+    }
+    for (int i = 0; i < nspheres; ++i) {
+        Vec3d sc(rng.uniform(0.1f, 1.0f), rng.uniform(0.1f, 1.0f), rng.uniform(0.1f, 1.0f));
+        s.spheres.push_back(SphereShape::from_transform(
+            compose_trs(Vec3d(rng.in_box(-5, 5)), Vec3d(rng.in_box(-180, 180)), sc)));
+        s.bounds.push_back(s.spheres.back().bounds());
+    }
+    return s;
+}
+
+float soup_sphere(void* ctx, uint32_t prim, const Ray& ray, float t_max) {
+    const auto& s = *static_cast<const Soup*>(ctx);
+    auto h = intersect_sphere(s.spheres[prim - s.ntri], ray, t_max);
+    return h ? h->t : kInfinity;
+}
+
+OtherPrimTest spheres_of(const Soup& s) { return {&soup_sphere, const_cast<Soup*>(&s)}; }
+
+// Every primitive, in index order: the reference.
+WideHit brute_force(const Soup& s, const Ray& ray, float t_max) {
+    WideHit best;
+    const bool conservative = ray.skip_prim == kNoPrim;
+    for (uint32_t p = 0; p < s.ntri; ++p) {
+        if (p == ray.skip_prim || p == ray.skip_prim_end) continue;
+        const Vec3* v = &s.verts[3 * size_t(p)];
+        if (auto h = intersect_triangle(ray, t_max, v[0], v[1], v[2], conservative)) {
+            t_max = h->t;
+            best = {h->t, p, h->b1, h->b2};
+        }
+    }
+    for (uint32_t i = 0; i < s.spheres.size(); ++i) {
+        float t = soup_sphere(const_cast<Soup*>(&s), s.ntri + i, ray, t_max);
+        if (t < t_max) { t_max = t; best = {t, s.ntri + i, 0.0f, 0.0f}; }
+    }
+    return best;
+}
+
+struct Path {
+    WideWidth width;
+    bool scalar;
+    const char* name;
+};
+constexpr Path kPaths[] = {{WideWidth::Four, false, "4-wide SSE2"}, {WideWidth::Four, true, "4-wide scalar"},
+                           {WideWidth::Eight, false, "8-wide AVX2"}, {WideWidth::Eight, true, "8-wide scalar"}};
+
+// The tree for `path`, or nothing when this CPU cannot run it (8-wide needs AVX2).
+bool build_for(const Path& path, const Soup& s, WideBvh& w) {
+    WideBvh::BuildOptions opt;
+    opt.width = path.width;
+    opt.binary.threads = 2;
+    w.build(s.bounds, s.verts.empty() ? nullptr : s.verts.data(), s.ntri, opt);
+    const int want = path.width == WideWidth::Eight ? 8 : 4;
+    if (w.width() != want) {
+        WARN("this CPU has no AVX2: the " << path.name << " path is not tested");
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("WideBvh: every forced path finds the brute-force closest hit", "[bvh][wide][property]") {
+    test::Rng rng(31);
+    for (int trial = 0; trial < 2; ++trial) {
+        Soup s = random_soup(rng, 300 + 1500 * trial, 12 * trial);
+        for (const Path& path : kPaths) {
+            WideBvh w;
+            if (!build_for(path, s, w)) continue;
+            test::Rng rr(200 + uint64_t(trial));
+            int hits = 0;
+            for (int i = 0; i < 3000; ++i) {
+                Ray r = random_ray(rr, i);
+                const float t_max = i % 5 == 0 ? rr.uniform(0.5f, 6.0f) : kInfinity;
+                WideHit hw, hb = brute_force(s, r, t_max);
+                bool found = w.intersect(r, t_max, &hw, spheres_of(s), path.scalar);
+                INFO(path.name << ", trial " << trial << ", ray " << i);
+                REQUIRE(found == (hb.prim != kNoPrim));
+                if (!found) continue;
+                ++hits;
+                REQUIRE(hw.t == hb.t);
+                if (hw.prim == hb.prim) {  // else a tie at exactly the same distance
+                    REQUIRE(hw.b1 == hb.b1);
+                    REQUIRE(hw.b2 == hb.b2);
+                }
+            }
+            CHECK(hits > 400);  // the rays do meet the geometry
+        }
+    }
+}
+
+TEST_CASE("WideBvh: any-hit agrees with closest hit on every forced path", "[bvh][wide][property]") {
+    test::Rng rng(32);
+    Soup s = random_soup(rng, 2000, 15);
+    for (const Path& path : kPaths) {
+        WideBvh w;
+        if (!build_for(path, s, w)) continue;
+        test::Rng rr(7);
+        for (int i = 0; i < 3000; ++i) {
+            Ray r = random_ray(rr, i);
+            WideHit h;
+            bool found = w.intersect(r, kInfinity, &h, spheres_of(s), path.scalar);
+            INFO(path.name << ", ray " << i);
+            REQUIRE(w.occluded(r, kInfinity, spheres_of(s), path.scalar) == found);
+            if (!found) continue;
+            REQUIRE(w.occluded(r, h.t * 1.001f, spheres_of(s), path.scalar));
+            REQUIRE(!w.occluded(r, h.t * 0.999f, spheres_of(s), path.scalar));
+        }
+    }
+}
+
+TEST_CASE("WideBvh: all forced paths give bit-identical hits, also for spawned rays", "[bvh][wide][property]") {
+    test::Rng rng(33);
+    Soup s = random_soup(rng, 4000, 10);
+    std::vector<WideBvh> trees(std::size(kPaths));
+    std::vector<const Path*> paths;
+    for (size_t k = 0; k < std::size(kPaths); ++k)
+        if (build_for(kPaths[k], s, trees[k])) paths.push_back(&kPaths[k]);
+    test::Rng rr(8);
+    int spawned = 0;
+    for (int i = 0; i < 6000; ++i) {
+        Ray r = random_ray(rr, i);
+        // Half the rays leave a triangle's interior and skip it (the relaxed t bound of ray.h).
+        if (i % 2) {
+            uint32_t p = uint32_t(rr.uniform() * float(s.ntri)) % s.ntri;
+            const Vec3* v = &s.verts[3 * size_t(p)];
+            float u = rr.uniform(0.1f, 0.4f), w2 = rr.uniform(0.1f, 0.4f);
+            r = Ray{v[0] + u * (v[1] - v[0]) + w2 * (v[2] - v[0]), rr.unit_vector(), p};
+            ++spawned;
+        }
+        WideHit ref;
+        bool ref_found = false;
+        for (size_t k = 0; k < paths.size(); ++k) {
+            const size_t tree = size_t(paths[k] - kPaths);
+            WideHit h;
+            bool found = trees[tree].intersect(r, kInfinity, &h, spheres_of(s), paths[k]->scalar);
+            INFO(paths[k]->name << ", ray " << i);
+            if (k == 0) { ref = h; ref_found = found; continue; }
+            REQUIRE(found == ref_found);
+            REQUIRE(h.prim == ref.prim);
+            REQUIRE(h.t == ref.t);
+            REQUIRE(h.b1 == ref.b1);
+            REQUIRE(h.b2 == ref.b2);
+            REQUIRE(trees[tree].occluded(r, kInfinity, spheres_of(s), paths[k]->scalar) == ref_found);
+        }
+        if (ref_found && r.skip_prim != kNoPrim) REQUIRE(ref.prim != r.skip_prim);
+    }
+    CHECK(spawned > 2000);
+}
+
+TEST_CASE("WideBvh: the one-call build equals collapsing a kept binary tree", "[bvh][wide]") {
+    test::Rng rng(34);
+    Soup s = random_soup(rng, 3000, 20);
+    for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
+        Bvh bin;
+        bin.build(s.bounds);
+        WideBvh a, b;
+        a.build(bin, s.verts.data(), s.ntri, width);
+        WideBvh::BuildOptions opt;
+        opt.width = width;
+        b.build(s.bounds, s.verts.data(), s.ntri, opt);
+        WideBvhStats sa = a.stats(), sb = b.stats();
+        REQUIRE(sa.width == sb.width);
+        REQUIRE(sa.nodes == sb.nodes);
+        REQUIRE(sa.packets == sb.packets);
+        REQUIRE(sa.sah_cost == sb.sah_cost);
+        REQUIRE(sa.lanes_used == s.bounds.size());  // every primitive in exactly one lane
+        test::Rng rr(9);
+        for (int i = 0; i < 500; ++i) {
+            Ray r = random_ray(rr, i);
+            WideHit ha, hb;
+            REQUIRE(a.intersect(r, kInfinity, &ha, spheres_of(s)) == b.intersect(r, kInfinity, &hb, spheres_of(s)));
+            REQUIRE(ha.prim == hb.prim);
+            REQUIRE(ha.t == hb.t);
+        }
+    }
+}
+
+TEST_CASE("WideBvh: traversal cost counts the nodes visited and primitives tested", "[bvh][wide]") {
+    test::Rng rng(35);
+    Soup s = random_soup(rng, 3000, 10);
+    uint64_t total[2] = {0, 0};
+    int k = 0;
+    for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
+        WideBvh w;
+        if (!build_for(width == WideWidth::Four ? kPaths[0] : kPaths[2], s, w)) return;
+        const WideBvhStats st = w.stats();
+        test::Rng rr(10);
+        for (int i = 0; i < 2000; ++i) {
+            Ray r = random_ray(rr, i);
+            WideHit h;
+            bool found = w.intersect(r, kInfinity, &h, spheres_of(s));
+            uint32_t cost = w.traversal_cost(r, kInfinity, spheres_of(s));
+            INFO("width " << w.width() << ", ray " << i);
+            REQUIRE(cost >= 1);  // the root
+            if (found) REQUIRE(cost >= 2);  // and at least the primitive hit
+            REQUIRE(cost <= st.nodes + st.lanes_used);
+            total[k] += cost;
+        }
+        // A ray that misses the root's children entirely visits the root only.
+        REQUIRE(w.traversal_cost(Ray{Vec3(100, 100, 100), Vec3(1, 0, 0)}, kInfinity, spheres_of(s)) == 1);
+        ++k;
+    }
+    // Eight-wide nodes: fewer nodes on the way down, about as many primitives.
+    CHECK(total[1] < total[0]);
 }

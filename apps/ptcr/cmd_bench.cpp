@@ -39,6 +39,8 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
     cmd->add_option("--sah-bins", opt.sah_bins, "Builder quality knob: SAH bins (default 16)")->check(CLI::Range(2, 64));
     cmd->add_option("--sah-traversal-cost", opt.sah_traversal_cost, "Builder knob: node cost relative to a primitive (default 1)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--wide-width", opt.wide_width, "Node width of the wide BVH: 4 (SSE2) or 8 (AVX2); default by CPU")
+        ->check(CLI::IsMember({4, 8}));
     cmd->add_option("--max-leaf", opt.max_leaf, "Builder knob: largest leaf (default 8)")->check(CLI::Range(1, 64));
     cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
@@ -108,12 +110,19 @@ struct Backend {
     std::function<HitRec(const Ray&, float)> closest;
     std::function<bool(const Ray&, float)> any;
     double build_ms = 0.0;
+    double build_cpu_ms = 0.0;  // CPU time of the build summed over its threads
     size_t max_prims = ~size_t(0);  // brute force: only on small scenes
 };
 
 double thread_cpu_seconds() {
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+// CPU time of all threads of the process (builds: robust on a loaded machine).
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
@@ -282,15 +291,23 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (opt.max_leaf > 0) bo.max_leaf_size = opt.max_leaf;
     Bvh bin;
     auto t0 = Clock::now();
+    double c0 = process_cpu_seconds();
     bin.build(bounds, bo);
-    double bin_ms = seconds_since(t0) * 1e3;
+    double bin_ms = seconds_since(t0) * 1e3, bin_cpu_ms = (process_cpu_seconds() - c0) * 1e3;
     WideBvh wide;
     t0 = Clock::now();
-    wide.build(bin, s.triangle_count() ? &s.triangle(0).p0 : nullptr, static_cast<uint32_t>(s.triangle_count()));
-    double wide_ms = bin_ms + seconds_since(t0) * 1e3;
+    c0 = process_cpu_seconds();
+    const WideWidth width = opt.wide_width == 4 ? WideWidth::Four : opt.wide_width == 8 ? WideWidth::Eight : WideWidth::Auto;
+    wide.build(bin, s.triangle_count() ? &s.triangle(0).p0 : nullptr, static_cast<uint32_t>(s.triangle_count()), width);
+    double wide_ms = bin_ms + seconds_since(t0) * 1e3, wide_cpu_ms = bin_cpu_ms + (process_cpu_seconds() - c0) * 1e3;
 
     std::unique_ptr<EmbreeScene> embree;
-    if (!opt.no_embree) embree = EmbreeScene::create(s, threads);
+    double embree_cpu_ms = 0.0;
+    if (!opt.no_embree) {
+        c0 = process_cpu_seconds();
+        embree = EmbreeScene::create(s, threads);
+        embree_cpu_ms = (process_cpu_seconds() - c0) * 1e3;
+    }
 
     const Aabb b = s.bounds();
     std::string cam_error;
@@ -300,20 +317,22 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     RaySets rs = make_rays(s, cam, static_cast<size_t>(opt.rays));
     auto backends = make_backends(s, wide, opt, threads, embree.get());
     for (Backend& be : backends) {
-        if (be.name == "simd" || be.name == "scalar") be.build_ms = wide_ms;
-        if (be.name == "binary") be.build_ms = bin_ms;
+        if (be.name == "simd" || be.name == "scalar") { be.build_ms = wide_ms; be.build_cpu_ms = wide_cpu_ms; }
+        if (be.name == "binary") { be.build_ms = bin_ms; be.build_cpu_ms = bin_cpu_ms; }
+        if (be.name == "embree") be.build_cpu_ms = embree_cpu_ms;
     }
 
     WideBvhStats ws = wide.stats();
     size_t bin_bytes = bin.nodes().size() * sizeof(BvhNode) + bin.prim_order().size() * 4;
     std::printf("\n%s: %zu triangles, %zu spheres (bake %.0f ms)\n", name.c_str(), s.triangle_count(),
                 s.sphere_count(), bake_s * 1e3);
-    std::printf("  wide BVH: build %.1f ms (binary %.1f + collapse), %zu nodes, %zu packets (%.0f%% lanes used), "
-                "SAH %.2f, %.1f bytes/prim\n", wide_ms, bin_ms, ws.nodes, ws.packets,
+    std::printf("  wide BVH (%d-wide, %s): build %.1f ms, %.1f CPU-ms (binary %.1f / %.1f CPU-ms + collapse), %zu nodes, "
+                "%zu packets (%.0f%% lanes used), SAH %.2f, %.1f bytes/prim\n", ws.width, wide.isa(), wide_ms,
+                wide_cpu_ms, bin_ms, bin_cpu_ms, ws.nodes, ws.packets,
                 100.0 * double(ws.lanes_used) / double(std::max<size_t>(1, 4 * ws.packets)), ws.sah_cost,
                 double(ws.bytes) / double(prims));
     std::printf("  binary BVH: %zu nodes, %.1f bytes/prim\n", bin.nodes().size(), double(bin_bytes) / double(prims));
-    if (embree) std::printf("  embree: build %.1f ms, %.1f bytes/prim\n", embree->build_ms(),
+    if (embree) std::printf("  embree: build %.1f ms, %.1f CPU-ms, %.1f bytes/prim\n", embree->build_ms(), embree_cpu_ms,
                             double(embree->bytes()) / double(prims));
 
     struct Kind { const char* name; const std::vector<BenchRay>* rays; bool shadow; };
@@ -366,7 +385,8 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                 records.push_back({{"scene", name}, {"triangles", s.triangle_count()}, {"spheres", s.sphere_count()},
                                    {"backend", be.name}, {"rays", kind.name}, {"threads", tcounts[ti]},
                                    {"mrays_per_s", rate[ti].wall}, {"mrays_per_cpu_s", rate[ti].cpu},
-                                   {"build_ms", be.build_ms}, {"ray_count", rays.size()},
+                                   {"build_ms", be.build_ms}, {"build_cpu_ms", be.build_cpu_ms},
+                                   {"ray_count", rays.size()}, {"wide_width", ws.width},
                                    {"hits_differ", mm.count}, {"hits_checked", mm.checked},
                                    {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? bin.nodes().size() : ws.nodes},
                                    {"sah_cost", be.name == "simd" || be.name == "scalar" ? ws.sah_cost : 0.0},
@@ -437,7 +457,7 @@ int run_bench(const BenchOptions& opt) {
     nlohmann::json records = nlohmann::json::array();
     std::printf("ptcr bench: %d rays per set, 1 and %d threads, embree %s, wide BVH %s\n", opt.rays, threads,
                 EmbreeScene::available() && !opt.no_embree ? "on" : "off",
-                WideBvh::has_simd() ? "SSE2" : "scalar only");
+                !WideBvh::has_simd() ? "scalar only" : WideBvh::cpu_has_avx2() ? "8-wide AVX2 (CPU has AVX2)" : "4-wide SSE2");
     if (!opt.sweep_only) {
         std::vector<std::string> specs = opt.scenes;
         if (specs.empty())
