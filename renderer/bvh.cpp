@@ -123,6 +123,8 @@ struct Builder {
         int best_axis = -1, best_bin = -1;
         float best_cost = kInfinity;
         const int nb = std::clamp(opt.bins, 2, kMaxBins);
+        const uint32_t block = static_cast<uint32_t>(std::max(1, opt.leaf_block));
+        auto blocks = [block](uint32_t n) { return static_cast<float>((n + block - 1) / block); };
         Box4 bin_box[3][kMaxBins];
         uint32_t bin_count[3][kMaxBins] = {};
         float right_area[kMaxBins], right_count[kMaxBins];
@@ -155,7 +157,7 @@ struct Builder {
                 acc.grow(bin_box[axis][b]);
                 cnt += bin_count[axis][b];
                 right_area[b] = acc.aabb().area();
-                right_count[b] = static_cast<float>(cnt);
+                right_count[b] = blocks(cnt);
             }
             acc = Box4{};
             cnt = 0;
@@ -163,13 +165,13 @@ struct Builder {
                 acc.grow(bin_box[axis][b]);
                 cnt += bin_count[axis][b];
                 if (cnt == 0 || right_count[b + 1] == 0) continue;
-                float cost = acc.aabb().area() * static_cast<float>(cnt) + right_area[b + 1] * right_count[b + 1];
+                float cost = acc.aabb().area() * blocks(cnt) + right_area[b + 1] * right_count[b + 1];
                 if (cost < best_cost) { best_cost = cost; best_axis = axis; best_bin = b; }
             }
         }
 
         float parent_area = box.area();
-        float leaf_cost = static_cast<float>(count);
+        float leaf_cost = blocks(count);
         float split_cost = opt.traversal_cost + (parent_area > 0 ? best_cost / parent_area : kInfinity);
         uint32_t mid;
         int axis;

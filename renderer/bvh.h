@@ -22,7 +22,10 @@ static_assert(sizeof(BvhNode) == 32);
 struct BvhBuildOptions {
     int max_leaf_size = 8;
     int bins = 16;
-    float traversal_cost = 1.0f;  ///< relative to one primitive test
+    float traversal_cost = 1.0f;  ///< relative to one primitive test (one block, see leaf_block)
+    /// Primitives tested at once (the wide BVH's packets hold 4): a leaf of n primitives costs
+    /// ceil(n / leaf_block) tests in the SAH, so leaves fill whole packets. 1 = scalar tests.
+    int leaf_block = 4;
     int threads = 0;  ///< builder threads; 0 = the hardware threads. The tree does not depend on it.
 };
 

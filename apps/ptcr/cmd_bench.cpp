@@ -41,6 +41,8 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--wide-width", opt.wide_width, "Node width of the wide BVH: 4 (SSE2) or 8 (AVX2); default by CPU")
         ->check(CLI::IsMember({4, 8}));
+    cmd->add_option("--leaf-block", opt.leaf_block, "Builder knob: primitives per SAH leaf test (default 4, the packet size)")
+        ->check(CLI::Range(1, 16));
     cmd->add_option("--max-leaf", opt.max_leaf, "Builder knob: largest leaf (default 8)")->check(CLI::Range(1, 64));
     cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
@@ -289,6 +291,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (opt.sah_bins > 0) bo.bins = opt.sah_bins;
     if (opt.sah_traversal_cost > 0.0) bo.traversal_cost = float(opt.sah_traversal_cost);
     if (opt.max_leaf > 0) bo.max_leaf_size = opt.max_leaf;
+    if (opt.leaf_block > 0) bo.leaf_block = opt.leaf_block;
     Bvh bin;
     auto t0 = Clock::now();
     double c0 = process_cpu_seconds();

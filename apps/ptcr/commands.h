@@ -81,6 +81,7 @@ struct BenchOptions {
     bool no_check = false;
     int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
     double sah_traversal_cost = 0.0;
+    int leaf_block = 0;               ///< 0 = the renderer's default
     int wide_width = 0;               ///< 4 or 8 forces the wide BVH's node width; 0 = by CPU
     std::vector<std::string> backends, kinds;  ///< empty = all
 };
