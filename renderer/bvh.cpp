@@ -125,8 +125,19 @@ struct Builder {
         const int nb = std::clamp(opt.bins, 2, kMaxBins);
         const uint32_t block = static_cast<uint32_t>(std::max(1, opt.leaf_block));
         auto blocks = [block](uint32_t n) { return static_cast<float>((n + block - 1) / block); };
-        Box4 bin_box[3][kMaxBins];
-        uint32_t bin_count[3][kMaxBins] = {};
+        // Only the nb bins in use are initialized (most nodes are small: clearing all kMaxBins
+        // bins was a visible part of the build).
+        struct Bin {
+            F4 lo, hi;
+            Box4 box() const { return {lo, hi}; }
+        };
+        Bin bin_box[3][kMaxBins];
+        uint32_t bin_count[3][kMaxBins];
+        for (int axis = 0; axis < 3; ++axis)
+            for (int b = 0; b < nb; ++b) {
+                bin_box[axis][b] = {F4::splat(kInfinity), F4::splat(-kInfinity)};
+                bin_count[axis][b] = 0;
+            }
         float right_area[kMaxBins], right_count[kMaxBins];
         alignas(16) float scale3[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         for (int axis = 0; axis < 3; ++axis) {
@@ -145,7 +156,9 @@ struct Builder {
             bin_of(bp, b);
             const F4 lo = F4::load(bp.lo), hi = F4::load(bp.hi);
             for (int axis = 0; axis < 3; ++axis) {
-                bin_box[axis][b[axis]].grow(lo, hi);
+                Bin& bb = bin_box[axis][b[axis]];
+                bb.lo = min(bb.lo, lo);
+                bb.hi = max(bb.hi, hi);
                 ++bin_count[axis][b[axis]];
             }
         }
@@ -154,7 +167,7 @@ struct Builder {
             Box4 acc;
             uint32_t cnt = 0;
             for (int b = nb - 1; b > 0; --b) {
-                acc.grow(bin_box[axis][b]);
+                acc.grow(bin_box[axis][b].box());
                 cnt += bin_count[axis][b];
                 right_area[b] = acc.aabb().area();
                 right_count[b] = blocks(cnt);
@@ -162,7 +175,7 @@ struct Builder {
             acc = Box4{};
             cnt = 0;
             for (int b = 0; b < nb - 1; ++b) {
-                acc.grow(bin_box[axis][b]);
+                acc.grow(bin_box[axis][b].box());
                 cnt += bin_count[axis][b];
                 if (cnt == 0 || right_count[b + 1] == 0) continue;
                 float cost = acc.aabb().area() * blocks(cnt) + right_area[b + 1] * right_count[b + 1];
@@ -180,7 +193,7 @@ struct Builder {
             axis = best_axis;
             // Partition by the binning above, exactly; the children's bounds are their bins'
             // union, their centroid bounds are gathered on the way.
-            for (int b = 0; b < nb; ++b) (b <= best_bin ? lbox : rbox).grow(bin_box[axis][b]);
+            for (int b = 0; b < nb; ++b) (b <= best_bin ? lbox : rbox).grow(bin_box[axis][b].box());
             uint32_t i = begin, j = end;
             while (i < j) {
                 int bi[4];

@@ -55,7 +55,7 @@ struct Collapser {
     uint32_t ntri;
     std::vector<Range> ranges;
     Node* nodes = nullptr;      // sized by count() beforehand, filled in place
-    TriPacket* packets = nullptr;
+    std::vector<TriPacket>* packets = nullptr;  // reserved by count(), appended in order
     uint32_t n_nodes = 0, n_packets = 0;
 
     bool is_leaf(uint32_t i) const {
@@ -80,7 +80,8 @@ struct Collapser {
                 Vec3 c = glm::cross(t[2] - t[0], t[1] - t[0]);
                 if (glm::dot(c, c) != 0.0f) p.tri_mask[lane] = ~0u;
             }
-            packets[n_packets++] = p;
+            packets->push_back(p);
+            ++n_packets;
         }
         return first;
     }
@@ -171,9 +172,9 @@ struct Collapser {
             count(0, nn, np);
         }
         out_nodes.resize(nn);
-        out_packets.resize(np);
+        out_packets.reserve(np);  // not resized: zeroing 190 bytes per packet first costs time
         nodes = out_nodes.data();
-        packets = out_packets.data();
+        packets = &out_packets;
         n_nodes = 1;
         if (is_leaf(0)) {
             nodes[0] = empty_node();

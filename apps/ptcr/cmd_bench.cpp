@@ -340,6 +340,20 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
 
     struct Kind { const char* name; const std::vector<BenchRay>* rays; bool shadow; };
     const Kind kinds[] = {{"primary", &rs.primary, false}, {"diffuse", &rs.diffuse, false}, {"shadow", &rs.shadow, true}};
+    // Work per ray of the wide BVH (deterministic, unlike the timings): nodes visited plus
+    // primitives tested by a closest-hit query.
+    double work[3] = {0.0, 0.0, 0.0};
+    {
+        OtherPrimTest other{&sphere_only, const_cast<RenderScene*>(&s)};
+        for (int k = 0; k < 2; ++k) {
+            const std::vector<BenchRay>& rays = *kinds[k].rays;
+            double sum = 0.0;
+            for (const BenchRay& r : rays) sum += wide.traversal_cost(r.ray, r.t_max, other);
+            work[k] = rays.empty() ? 0.0 : sum / double(rays.size());
+        }
+        std::printf("  wide BVH work per ray (nodes visited + primitives tested): primary %.1f, diffuse %.1f\n", work[0],
+                    work[1]);
+    }
     std::printf("  Mrays/s per wall-clock second and per CPU-second (the latter is robust on a loaded machine)\n");
     std::printf("  %-8s %-8s %10s %10s %10s %10s %9s  %s\n", "backend", "rays", "1T wall", "1T cpu", "NT wall", "NT cpu",
                 "vs embree", "hits differ");
@@ -390,6 +404,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
                                    {"mrays_per_s", rate[ti].wall}, {"mrays_per_cpu_s", rate[ti].cpu},
                                    {"build_ms", be.build_ms}, {"build_cpu_ms", be.build_cpu_ms},
                                    {"ray_count", rays.size()}, {"wide_width", ws.width},
+                                   {"work_per_ray", be.name == "simd" || be.name == "scalar" ? work[k] : 0.0},
                                    {"hits_differ", mm.count}, {"hits_checked", mm.checked},
                                    {"nodes", be.name == "embree" ? 0 : be.name == "binary" || be.name == "brute" ? bin.nodes().size() : ws.nodes},
                                    {"sah_cost", be.name == "simd" || be.name == "scalar" ? ws.sah_cost : 0.0},
