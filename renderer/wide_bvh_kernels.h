@@ -79,8 +79,8 @@ inline unsigned tri_lanes(const TriPacket& pk, const Ray& ray) {
 
 // Lane l of a packet through the scalar watertight test; true (and t, b1, b2) on a hit.
 // Out of line: the SIMD kernels call it rarely, and it keeps glm out of the AVX2 functions.
-__attribute__((noinline)) bool scalar_lane(const TriPacket& pk, unsigned l, const Ray& ray, float t_max, bool conservative,
-                 float* t, float* b1, float* b2);
+__attribute__((noinline)) bool scalar_lane(const TriPacket& pk, unsigned l, const Ray& ray, float t_max,
+                                          bool conservative, float* t, float* b1, float* b2);
 
 // ---- scalar kernel ---------------------------------------------------------------------------
 template <int Width>
@@ -287,8 +287,9 @@ __attribute__((always_inline)) inline bool test_leaf(const TriPacket* packets, u
 }
 
 // Closest hit (children visited nearest first, stacked ones farther than the current hit
-// culled) or, with kAny, any hit (also nearest first: blockers near the origin are found
-// sooner; stops at the first hit). kCount: *cost += nodes visited + primitives tested.
+// culled) or, with kAny, any hit (children in slot order, stops at the first hit; on the 8-wide
+// tree sorting them cost shadow rays more than it saved). kCount: *cost += nodes visited +
+// primitives tested.
 template <class K, bool kAny, bool kCount = false>
 __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes, const TriPacket* packets,
                                                     const Ray& ray, float t_max, WideHit* out,
@@ -315,11 +316,15 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
             unsigned mask = K::boxes(n, r, t_max, dist);
             if (!mask) { leaf = false; break; }
             int idx[W], k = 0;
-            for (unsigned m = mask; m; m &= m - 1) {  // insertion by distance; ties keep slot order
-                int s = __builtin_ctz(m);
-                int j = k++;
-                while (j > 0 && dist[idx[j - 1]] > dist[s]) { idx[j] = idx[j - 1]; --j; }
-                idx[j] = s;
+            if constexpr (kAny) {  // slot order: sorting cost more than it saved (shadow rays)
+                for (unsigned m = mask; m; m &= m - 1) idx[k++] = __builtin_ctz(m);
+            } else {
+                for (unsigned m = mask; m; m &= m - 1) {  // insertion by distance; ties keep slot order
+                    int s = __builtin_ctz(m);
+                    int j = k++;
+                    while (j > 0 && dist[idx[j - 1]] > dist[s]) { idx[j] = idx[j - 1]; --j; }
+                    idx[j] = s;
+                }
             }
             for (int j = 0; j < k; ++j) {  // the children's cache lines, while sorting out the rest
                 uint32_t c = n.child[idx[j]];
