@@ -27,6 +27,12 @@ struct F4 {
     friend F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
     friend F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
     F4 xyz() const { return {_mm_and_ps(v, _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)))}; }  // lane 3 = 0
+    // Bin indices: each lane clamped to [0, top], then truncated (top is a whole number, so
+    // this equals truncating first and clamping the integer).
+    void bins(F4 top, int out[4]) const {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                         _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top.v)));
+    }
 };
 #else
 struct F4 {
@@ -41,6 +47,9 @@ struct F4 {
     friend F4 operator-(F4 a, F4 b) { return map(a, b, [](float x, float y) { return x - y; }); }
     friend F4 operator*(F4 a, F4 b) { return map(a, b, [](float x, float y) { return x * y; }); }
     F4 xyz() const { return {{v[0], v[1], v[2], 0.0f}}; }
+    void bins(F4 top, int out[4]) const {
+        for (int i = 0; i < 4; ++i) out[i] = static_cast<int>(std::min(std::max(v[i], 0.0f), top.v[i]));
+    }
 };
 #endif
 
@@ -144,12 +153,8 @@ struct Builder {
             float extent = cbox.hi[axis] - cbox.lo[axis];
             scale3[axis] = extent > 0.0f ? static_cast<float>(nb) / extent : 0.0f;
         }
-        const F4 clo = cbox4.lo, scale = F4::load(scale3);
-        auto bin_of = [&](const BuildPrim& bp, int out[4]) {
-            alignas(16) float f[4];
-            ((bp.centroid() - clo) * scale).store(f);
-            for (int axis = 0; axis < 3; ++axis) out[axis] = std::clamp(static_cast<int>(f[axis]), 0, nb - 1);
-        };
+        const F4 clo = cbox4.lo, scale = F4::load(scale3), top = F4::splat(static_cast<float>(nb - 1));
+        auto bin_of = [&](const BuildPrim& bp, int out[4]) { ((bp.centroid() - clo) * scale).bins(top, out); };
         for (uint32_t i = begin; i < end; ++i) {
             const BuildPrim& bp = prims[i];
             int b[4];
@@ -194,17 +199,19 @@ struct Builder {
             // Partition by the binning above, exactly; the children's bounds are their bins'
             // union, their centroid bounds are gathered on the way.
             for (int b = 0; b < nb; ++b) (b <= best_bin ? lbox : rbox).grow(bin_box[axis][b].box());
+            const float lo_a = cbox.lo[axis], scale_a = scale3[axis], top_a = static_cast<float>(nb - 1);
+            auto left = [&](const BuildPrim& p) {  // bin_of on one axis: the same operations
+                float f = (0.5f * (p.lo[axis] + p.hi[axis]) - lo_a) * scale_a;
+                return static_cast<int>(std::min(std::max(f, 0.0f), top_a)) <= best_bin;
+            };
             uint32_t i = begin, j = end;
-            while (i < j) {
-                int bi[4];
-                bin_of(prims[i], bi);
-                if (bi[axis] <= best_bin) {
-                    lcbox.grow(prims[i].centroid());
-                    ++i;
-                } else {
-                    rcbox.grow(prims[i].centroid());
-                    std::swap(prims[i], prims[--j]);
-                }
+            for (;;) {  // from both ends, swapping only misplaced pairs
+                while (i < j && left(prims[i])) lcbox.grow(prims[i++].centroid());
+                while (i < j && !left(prims[j - 1])) rcbox.grow(prims[--j].centroid());
+                if (i >= j) break;
+                std::swap(prims[i], prims[j - 1]);
+                lcbox.grow(prims[i++].centroid());
+                rcbox.grow(prims[--j].centroid());
             }
             mid = i;
         } else if (count <= static_cast<uint32_t>(opt.max_leaf_size)) {

@@ -148,6 +148,19 @@ struct Collapser {
         uint32_t kids[W];
         int nk = select(i, kids);
         nodes[index] = empty_node();
+        // The leaf children's triangles lie anywhere in the vertex array: request them all
+        // before gathering them into packets, so that their cache misses overlap.
+        const auto& order = bin.prim_order();
+        for (int k = 0; k < nk; ++k) {
+            if (!is_leaf(kids[k])) continue;
+            const Range r = ranges[kids[k]];
+            for (uint32_t p = r.first; p < r.first + r.count; ++p) {
+                if (order[p] >= ntri) continue;
+                const char* v = reinterpret_cast<const char*>(verts + 3 * size_t(order[p]));
+                __builtin_prefetch(v);
+                __builtin_prefetch(v + 3 * sizeof(Vec3) - 1);
+            }
+        }
         uint32_t inner_first = n_nodes;
         uint32_t n_inner = 0;
         for (int k = 0; k < nk; ++k) {
