@@ -315,6 +315,12 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
             float dist[W];
             unsigned mask = K::boxes(n, r, t_max, dist);
             if (!mask) { leaf = false; break; }
+            if (!(mask & (mask - 1))) {  // one child hit (the common case): straight down
+                const int s = __builtin_ctz(mask);
+                cur = n.child[s];
+                npk = n.packets[s];
+                continue;
+            }
             int idx[W], k = 0;
             if constexpr (kAny) {  // slot order: sorting cost more than it saved (shadow rays)
                 for (unsigned m = mask; m; m &= m - 1) idx[k++] = __builtin_ctz(m);
