@@ -42,7 +42,7 @@ lines = []
 for sc in scenes:
     any_r = next(r for r in records if r["scene"] == sc)
     lines.append(f"**{short(sc)}** ({any_r['triangles']} triangles, {any_r.get('spheres', 0)} spheres)\n")
-    lines.append(f"| backend | build ms | bytes/prim | " + " | ".join(f"{k} 1T (per CPU-s) | {k} {nt}T (wall)" for k in kinds) +
+    lines.append(f"| backend | build ms (wall / CPU) | bytes/prim | " + " | ".join(f"{k} 1T (per CPU-s) | {k} {nt}T (wall)" for k in kinds) +
                  " | vs Embree (1T: primary / diffuse / shadow) |")
     lines.append("|" + "---|" * (3 + 2 * len(kinds) + 1))
     for be in order:
@@ -55,7 +55,7 @@ for sc in scenes:
         for k in kinds:
             a, e = rec(sc, be, k, 1), rec(sc, "embree", k, 1)
             ratio.append(f"{rate(a) / rate(e):.2f}" if a and e and be != "embree" else "–")
-        lines.append(f"| {be} | {first['build_ms']:.1f} | {first.get('bytes_per_prim', 0):.0f} | " + " | ".join(cells) +
+        lines.append(f"| {be} | {first['build_ms']:.0f} / {first.get('build_cpu_ms', 0):.0f} | {first.get('bytes_per_prim', 0):.0f} | " + " | ".join(cells) +
                      " | " + " / ".join(ratio) + " |")
     lines.append("")
 sweep = [r for r in records if r["scene"] == "sweep"]
