@@ -3,6 +3,7 @@ add_library(ptcr_renderer STATIC
   aov.cpp
   bsdf_tables.cpp
   bvh.cpp
+  bvh_spatial.cpp
   camera.cpp
   denoise.cpp
   distribution2d.cpp

@@ -257,10 +257,20 @@ struct Builder {
 
 }  // namespace
 
+namespace bvh_detail {
+// renderer/bvh_spatial.cpp: the SBVH builder; returns the depth.
+int build_spatial(const std::vector<Aabb>& bounds, const BvhBuildOptions& opt, std::vector<BvhNode>& nodes,
+                  std::vector<uint32_t>& order);
+}  // namespace bvh_detail
+
 void Bvh::build(const std::vector<Aabb>& bounds, const BvhBuildOptions& options) {
     nodes_.clear();
     prim_order_.clear();
     depth_ = 0;
+    if (options.spatial_split_alpha > 0.0f) {
+        depth_ = bvh_detail::build_spatial(bounds, options, nodes_, prim_order_);
+        return;
+    }
     std::vector<BuildPrim> prims;
     prims.reserve(bounds.size());
     for (size_t i = 0; i < bounds.size(); ++i) {

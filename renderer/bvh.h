@@ -27,6 +27,16 @@ struct BvhBuildOptions {
     /// ceil(n / leaf_block) tests in the SAH, so leaves fill whole packets. 1 = scalar tests.
     int leaf_block = 4;
     int threads = 0;  ///< builder threads; 0 = the hardware threads. The tree does not depend on it.
+    /// Spatial splits (SBVH, Stich et al. 2009), a quality knob: 0 = off (the default). Else a node
+    /// whose best object split leaves its children overlapping by more than this fraction of the
+    /// root's surface area also tries splitting space; primitives that straddle the plane are
+    /// then referenced on both sides (prim_order() may list a primitive more than once). About
+    /// 1e-5 is the usual value. The spatial builder runs on one thread.
+    float spatial_split_alpha = 0.0f;
+    /// For spatial splits: three vertices per triangle for primitives 0..ntri-1, clipped exactly
+    /// at split planes (other primitives, or without vertices, are clipped as boxes).
+    const Vec3* tri_verts = nullptr;
+    uint32_t ntri = 0;
 };
 
 class Bvh {

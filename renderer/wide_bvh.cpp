@@ -306,7 +306,9 @@ void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, Wid
 void WideBvh::build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint32_t ntri,
                     const BuildOptions& options) {
     Bvh binary;
-    binary.build(bounds, options.binary);
+    BvhBuildOptions bo = options.binary;
+    if (!bo.tri_verts) { bo.tri_verts = tri_verts; bo.ntri = ntri; }  // for spatial splits
+    binary.build(bounds, bo);
     build(binary, tri_verts, ntri, options.width);
 }
 

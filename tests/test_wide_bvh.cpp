@@ -440,3 +440,45 @@ TEST_CASE("WideBvh: traversal cost counts the nodes visited and primitives teste
     // Eight-wide nodes: fewer nodes on the way down, about as many primitives.
     CHECK(total[1] < total[0]);
 }
+
+TEST_CASE("WideBvh with spatial splits (SBVH) finds the brute-force closest hit", "[bvh][wide][sbvh][property]") {
+    test::Rng rng(36);
+    Soup s = random_soup(rng, 1500, 10);
+    // Long thin slivers across the scene: the case spatial splits are for.
+    for (int i = 0; i < 60; ++i) {
+        Vec3 a = rng.in_box(-5, 5), b = rng.in_box(-5, 5);
+        Vec3 c = a + 0.05f * rng.in_box(-1, 1);
+        s.verts.insert(s.verts.begin() + 3 * std::ptrdiff_t(s.ntri), {a, b, c});
+        Aabb box;
+        box.grow(a); box.grow(b); box.grow(c);
+        s.bounds.insert(s.bounds.begin() + s.ntri, box);
+        ++s.ntri;
+    }
+    for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
+        WideBvh::BuildOptions opt;
+        opt.width = width;
+        opt.binary.spatial_split_alpha = 1e-5f;
+        WideBvh w;
+        w.build(s.bounds, s.verts.data(), s.ntri, opt);
+        WideBvhStats st = w.stats();
+        INFO("width " << w.width());
+        REQUIRE(st.lanes_used > s.bounds.size());  // some primitives are referenced twice
+        WideBvh plain;
+        WideBvh::BuildOptions popt;
+        popt.width = width;
+        plain.build(s.bounds, s.verts.data(), s.ntri, popt);
+        CHECK(st.sah_cost < plain.stats().sah_cost);  // what the splits are for
+        test::Rng rr(11);
+        for (int i = 0; i < 4000; ++i) {
+            Ray r = random_ray(rr, i);
+            for (bool scalar : {false, true}) {
+                WideHit hw, hb = brute_force(s, r, kInfinity);
+                bool found = w.intersect(r, kInfinity, &hw, spheres_of(s), scalar);
+                INFO("ray " << i << " scalar " << scalar);
+                REQUIRE(found == (hb.prim != kNoPrim));
+                REQUIRE(w.occluded(r, kInfinity, spheres_of(s), scalar) == found);
+                if (found) REQUIRE(hw.t == hb.t);
+            }
+        }
+    }
+}

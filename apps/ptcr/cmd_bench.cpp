@@ -43,6 +43,9 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
         ->check(CLI::IsMember({4, 8}));
     cmd->add_option("--leaf-block", opt.leaf_block, "Builder knob: primitives per SAH leaf test (default 4, the packet size)")
         ->check(CLI::Range(1, 16));
+    cmd->add_option("--spatial-splits", opt.spatial_split_alpha,
+                    "Builder quality knob: SBVH overlap threshold (e.g. 1e-5; default 0 = off)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--max-leaf", opt.max_leaf, "Builder knob: largest leaf (default 8)")->check(CLI::Range(1, 64));
     cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
@@ -292,6 +295,9 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     if (opt.sah_traversal_cost > 0.0) bo.traversal_cost = float(opt.sah_traversal_cost);
     if (opt.max_leaf > 0) bo.max_leaf_size = opt.max_leaf;
     if (opt.leaf_block > 0) bo.leaf_block = opt.leaf_block;
+    bo.spatial_split_alpha = static_cast<float>(opt.spatial_split_alpha);
+    bo.tri_verts = s.triangle_count() ? &s.triangle(0).p0 : nullptr;
+    bo.ntri = static_cast<uint32_t>(s.triangle_count());
     Bvh bin;
     auto t0 = Clock::now();
     double c0 = process_cpu_seconds();

@@ -82,6 +82,7 @@ struct BenchOptions {
     int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
     double sah_traversal_cost = 0.0;
     int leaf_block = 0;               ///< 0 = the renderer's default
+    double spatial_split_alpha = 0.0; ///< SBVH knob; 0 = off
     int wide_width = 0;               ///< 4 or 8 forces the wide BVH's node width; 0 = by CPU
     std::vector<std::string> backends, kinds;  ///< empty = all
 };
