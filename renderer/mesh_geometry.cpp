@@ -30,8 +30,7 @@ Vec3 Affine3::point_error(const Vec3& p, const Vec3& err) const {
 size_t MeshGeometry::bytes() const {
     return tris.capacity() * sizeof(TriangleVerts) + vidx.capacity() * 4 + normals.capacity() * sizeof(Vec3) +
            (uvs.capacity() + uvs1.capacity()) * sizeof(Vec2) + (tangents.capacity() + colors.capacity()) * sizeof(Vec4) +
-           (tri_material.capacity() + tri_object.capacity()) * 4 + binary.nodes().capacity() * sizeof(BvhNode) +
-           binary.prim_order().capacity() * 4 + bvh.stats().bytes;
+           (tri_material.capacity() + tri_object.capacity()) * 4 + bvh.stats().bytes;
 }
 
 void MeshGeometry::build_bvh() {
@@ -45,8 +44,8 @@ void MeshGeometry::build_bvh() {
         bounds.grow(b);
         boxes.push_back(b);
     }
-    binary.build(boxes);
-    bvh.build(binary, tris.empty() ? nullptr : &tris[0].p0, size());
+    // The binary SAH tree is built, collapsed into the wide tree and dropped.
+    bvh.build(boxes, tris.empty() ? nullptr : &tris[0].p0, size());
     build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -62,7 +62,6 @@ struct MeshGeometry {
     /// Static geometry only (otherwise empty): material and object per triangle.
     std::vector<int32_t> tri_material, tri_object;
     std::vector<StaticShapeKey> static_key;  ///< what the static geometry was built from
-    Bvh binary;  ///< the SAH tree the wide one was collapsed from (BVH cost debug view)
     WideBvh bvh;
     Aabb bounds;
     size_t skipped = 0;   ///< triangles dropped for bad indices or non-finite positions

@@ -223,9 +223,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     for (const SphereShape& sh : s.spheres_) bounds.push_back(sh.bounds());
     for (const Aabb& b : bounds) s.bounds_.grow(b);
     auto t0 = Clock::now();
-    Bvh top_binary;
-    top_binary.build(bounds);
-    s.top_.build(top_binary, nullptr, 0);
+    s.top_.build(bounds, nullptr, 0);
     bvh_seconds += since(t0);
     s.scalar_traversal_ = opt.scalar_traversal;
     s.bvh_build_seconds_ = bvh_seconds;
@@ -352,23 +350,11 @@ float RenderScene::top_test(void* vctx, uint32_t entry, const Ray& ray, float t_
         if (!(tm > 0.0f)) return kInfinity;
     }
     if (c->cost) {
-        uint32_t nodes = 0, prims = 0;
-        float best = tm;
-        uint32_t hit_local = kNoPrim;
-        g.binary.traverse(r, tm, [&](uint32_t p, float pt) {
-            ++prims;
-            const TriangleVerts& t = g.tris[p];
-            if (p == r.skip_prim || p == r.skip_prim_end) return kInfinity;
-            auto h = intersect_triangle(r, pt, t.p0, t.p1, t.p2, r.skip_prim == kNoPrim);
-            if (!h) return kInfinity;
-            best = h->t;
-            hit_local = p;
-            return h->t;
-        }, &nodes);
-        *c->cost += 1 + nodes + prims;
-        const float t = (best + shift) / scale;
-        if (hit_local == kNoPrim || !(t < t_max)) return kInfinity;
-        return t;
+        *c->cost += 1 + g.bvh.traversal_cost(r, tm);
+        WideHit ch;
+        if (!g.bvh.intersect(r, tm, &ch)) return kInfinity;
+        const float t = (ch.t + shift) / scale;
+        return t < t_max ? t : kInfinity;
     }
     if (c->any) return g.bvh.occluded(r, tm, {}, c->scalar) ? 0.0f : kInfinity;
     WideHit wh;

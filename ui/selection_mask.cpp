@@ -41,7 +41,7 @@ bool trace_selection_mask(const RenderScene& scene, const CameraDesc& camera, in
         for (int x = 0; x < width; ++x) {
             Ray r = cam.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Vec2(0.5f));
             auto hit = scene.intersect(r);
-            if (hit && hit->info && hit->info->object == object) {
+            if (hit && hit->info.object == object) {
                 row[x] = 255;
                 x0 = std::min(x0, x);
                 x1 = std::max(x1, x + 1);
