@@ -106,7 +106,9 @@ size_t append_mesh(MeshGeometry& g, const MeshDesc& mesh, bool flips, PosFn pos,
 
 }  // namespace
 
-std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh) {
+std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh, const MeshGeometry* previous,
+                                                  bool* refit) {
+    if (refit) *refit = false;
     auto g = std::make_shared<MeshGeometry>();
     g->tris.reserve(mesh->indices.size() / 3);
     g->vidx.reserve(mesh->indices.size());
@@ -125,8 +127,23 @@ std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc
     bool any_attr = false;
     for (uint32_t v : g->vidx) any_attr = any_attr || v != ~0u;
     if (!any_attr) g->vidx.clear();
+    const bool can_refit = previous && previous->source && previous->skipped == 0 && g->skipped == 0 &&
+                           previous->size() == g->size() && previous->source->indices == mesh->indices &&
+                           !previous->bvh.empty();
     g->source = std::move(mesh);
-    g->build_bvh();
+    if (!can_refit) {
+        g->build_bvh();
+        return g;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    g->bvh = previous->bvh;
+    g->bvh.refit(&g->tris[0].p0);
+    g->bounds = Aabb{};
+    for (const TriangleVerts& t : g->tris) {
+        g->bounds.grow(t.p0); g->bounds.grow(t.p1); g->bounds.grow(t.p2);
+    }
+    g->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (refit) *refit = true;
     return g;
 }
 

@@ -77,7 +77,11 @@ struct MeshGeometry {
 
 /// Builds a mesh's geometry in object space. Triangles are wound to agree with the authored
 /// normals; bad indices and non-finite positions are dropped and counted in `skipped`.
-std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh);
+/// `previous`: the geometry of an earlier version of the same mesh. When the new mesh has the
+/// same triangles (index buffer) and only its vertices moved, its BVH is refit instead of
+/// rebuilt (`refit` reports which happened).
+std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh,
+                                                  const MeshGeometry* previous = nullptr, bool* refit = nullptr);
 
 /// Appends `mesh` transformed by `m` to world-space geometry `g` (the static part), with the
 /// same conventions as build_mesh_geometry (mirror transforms keep the authored facing).

@@ -119,7 +119,15 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
         std::shared_ptr<const MeshDesc> mesh = desc.meshes.shared(static_cast<size_t>(o.mesh));
         auto it = cache.find(mesh.get());
         if (it == cache.end()) {
-            auto g = build_mesh_geometry(mesh);
+            // The same object's geometry in the previous bake: an edit that only moved the
+            // mesh's vertices refits its BVH instead of rebuilding it.
+            const MeshGeometry* previous = nullptr;
+            if (reuse)
+                for (const Instance& in : reuse->instances_)
+                    if (in.object == static_cast<int32_t>(oi) && in.geom->source) previous = in.geom.get();
+            bool refit = false;
+            auto g = build_mesh_geometry(mesh, previous, &refit);
+            if (refit) ++s.geometries_refit_;
             bvh_seconds += g->build_seconds;
             if (g->skipped)
                 diag.warning(loc, "mesh '" + mesh->name + "': " + std::to_string(g->skipped) +

@@ -125,6 +125,8 @@ public:
     double bake_seconds() const { return bake_seconds_; }
     size_t geometries_built() const { return geometries_built_; }
     size_t geometries_reused() const { return geometries_reused_; }
+    /// Of the geometries built, how many refit an earlier BVH (only vertices had moved).
+    size_t geometries_refit() const { return geometries_refit_; }
     /// Bytes of geometry and BVHs (shared geometries counted once).
     size_t geometry_bytes() const;
     struct BvhSummary {
@@ -163,7 +165,7 @@ private:
     std::vector<std::shared_ptr<const Image>> texture_images_;
     std::vector<TextureDesc> texture_descs_;
     Diagnostics texture_diag_;
-    size_t geometries_built_ = 0, geometries_reused_ = 0;
+    size_t geometries_built_ = 0, geometries_reused_ = 0, geometries_refit_ = 0;
 };
 
 }  // namespace ptcr

@@ -312,6 +312,56 @@ void WideBvh::build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint
     build(binary, tri_verts, ntri, options.width);
 }
 
+namespace {
+// Refits node `ni` of a width-W tree and returns the union of its child boxes.
+template <int W>
+Aabb refit_node(std::vector<WideNodeT<W>>& nodes, std::vector<TriPacket>& packets, uint32_t ni,
+                const Vec3* verts, uint32_t ntri) {
+    using Node = WideNodeT<W>;
+    Node& n = nodes[ni];
+    Aabb total;
+    for (int c = 0; c < W; ++c) {
+        const uint32_t ch = n.child[c];
+        if (ch == Node::kEmpty) continue;
+        Aabb b;
+        if (ch & Node::kLeafBit) {
+            bool other = false;
+            const uint32_t first = ch & ~Node::kLeafBit;
+            for (uint32_t k = first; k < first + n.packets[c]; ++k) {
+                TriPacket& pk = packets[k];
+                for (int lane = 0; lane < 4; ++lane) {
+                    const uint32_t prim = pk.prim[lane];
+                    if (prim == kNoPrim) continue;
+                    if (prim >= ntri) { other = true; continue; }
+                    const Vec3* t = verts + 3 * size_t(prim);
+                    for (int v = 0; v < 3; ++v) {
+                        for (int a = 0; a < 3; ++a) pk.v[3 * v + a][lane] = t[v][a];
+                        b.grow(t[v]);
+                    }
+                    const Vec3 cr = glm::cross(t[2] - t[0], t[1] - t[0]);
+                    pk.tri_mask[lane] = glm::dot(cr, cr) != 0.0f ? ~0u : 0u;
+                }
+            }
+            // Other primitives do not move: keep the part of the old box they needed.
+            if (other) b.grow(Aabb{Vec3(n.lo[0][c], n.lo[1][c], n.lo[2][c]), Vec3(n.hi[0][c], n.hi[1][c], n.hi[2][c])});
+        } else {
+            b = refit_node(nodes, packets, ch, verts, ntri);
+        }
+        for (int a = 0; a < 3; ++a) {
+            n.lo[a][c] = b.lo[a];
+            n.hi[a][c] = b.hi[a];
+        }
+        total.grow(b);
+    }
+    return total;
+}
+}  // namespace
+
+void WideBvh::refit(const Vec3* tri_verts) {
+    if (width_ == 8 && !nodes8_.empty()) refit_node(nodes8_, packets_, 0, tri_verts, ntri_);
+    else if (width_ == 4 && !nodes4_.empty()) refit_node(nodes4_, packets_, 0, tri_verts, ntri_);
+}
+
 WideBvhStats WideBvh::stats() const {
     WideBvhStats s;
     s.width = width_;

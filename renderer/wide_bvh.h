@@ -89,6 +89,11 @@ public:
     /// tested (the BVH heat-map debug view).
     uint32_t traversal_cost(const Ray& ray, float t_max, OtherPrimTest other = {}) const;
 
+    /// Refit after the triangles moved (same triangles, same count, other primitives unchanged):
+    /// packets take the new vertices and every child box is recomputed bottom-up. The tree
+    /// keeps its topology, so its quality drops with large deformations; hits stay exact.
+    void refit(const Vec3* tri_verts);
+
     bool empty() const { return width_ == 0; }
     int width() const { return width_; }
     /// The SIMD instruction set the non-scalar path of this tree uses: "AVX2", "SSE2" or "scalar".

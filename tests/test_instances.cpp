@@ -257,3 +257,95 @@ TEST_CASE("Emissive instances: light triangles are in world space", "[instances]
     }
     CHECK(area > 4.0);  // the ellipsoid's area is larger than the unit sphere mesh's (~12)
 }
+
+TEST_CASE("Refit: moved vertices keep exact hits on both node widths", "[instances][refit][bvh]") {
+    test::Rng rng(31);
+    MeshDesc m = jagged_mesh(rng, 2000);
+    std::vector<TriangleVerts> tris(m.indices.size() / 3);
+    auto fill = [&] {
+        for (size_t t = 0; t < tris.size(); ++t)
+            tris[t] = {m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]], m.positions[m.indices[3 * t + 2]]};
+    };
+    fill();
+    std::vector<Aabb> boxes;
+    for (const TriangleVerts& t : tris) {
+        Aabb b;
+        b.grow(t.p0); b.grow(t.p1); b.grow(t.p2);
+        boxes.push_back(b);
+    }
+    Bvh bin;
+    bin.build(boxes);
+    for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
+        WideBvh w;
+        w.build(bin, &tris[0].p0, uint32_t(tris.size()), width);
+        // Deform: a twist and a swell, far beyond the original boxes.
+        MeshDesc moved = m;
+        for (Vec3& p : moved.positions) {
+            const float a = 1.5f * p.y;
+            p = Vec3(std::cos(a) * p.x - std::sin(a) * p.z, 1.3f * p.y, std::sin(a) * p.x + std::cos(a) * p.z) +
+                0.2f * rng.in_box(-1, 1);
+        }
+        std::swap(m, moved);
+        fill();
+        w.refit(&tris[0].p0);
+        test::Rng rr(32);
+        int hits = 0;
+        for (int i = 0; i < 3000; ++i) {
+            Ray r{rr.in_box(-3, 3), rr.unit_vector()};
+            float best = kInfinity;
+            uint32_t prim = kNoPrim;
+            for (uint32_t p = 0; p < tris.size(); ++p) {
+                auto h = intersect_triangle(r, best, tris[p].p0, tris[p].p1, tris[p].p2);
+                if (h && h->t < best) best = h->t, prim = p;
+            }
+            for (bool scalar : {false, true}) {
+                WideHit wh;
+                const bool hit = w.intersect(r, kInfinity, &wh, {}, scalar);
+                INFO("ray " << i << " width " << w.width() << " scalar " << scalar);
+                REQUIRE(hit == (prim != kNoPrim));
+                REQUIRE(w.occluded(r, kInfinity, {}, scalar) == hit);
+                if (!hit) continue;
+                REQUIRE(wh.t == best);
+            }
+            hits += prim != kNoPrim;
+        }
+        CHECK(hits > 400);
+        std::swap(m, moved);  // back to the original for the next width
+        fill();
+    }
+}
+
+TEST_CASE("Re-baking after moving a mesh's vertices refits its BVH", "[instances][refit][reuse]") {
+    test::Rng rng(41);
+    SceneDesc s;
+    ObjectDesc o;
+    o.mesh = s.add_mesh(make_sphere_mesh(1.0f, 24, 48));
+    o.transform = compose_trs(Vec3d(1, 2, 3), Vec3d(10, 20, 30), Vec3d(1.5));
+    s.add_object(o);
+    auto first = bake(s);
+    SceneDesc edited = s;
+    for (Vec3& p : edited.meshes.edit(0).positions) p *= 1.0f + 0.3f * p.y;  // a pear
+    auto refit = bake(edited, true, false, first.get());
+    CHECK(refit->geometries_refit() == 1);
+    auto fresh = bake(edited);
+    CHECK(fresh->geometries_refit() == 0);
+    test::Rng rr(42);
+    int hits = 0;
+    for (int i = 0; i < 3000; ++i) {
+        Ray r{Vec3(1, 2, 3) + rr.in_box(-3, 3), rr.unit_vector()};
+        auto a = refit->intersect(r);
+        auto b = fresh->intersect(r);
+        REQUIRE(a.has_value() == b.has_value());
+        if (!a) continue;
+        ++hits;
+        REQUIRE(a->t == b->t);
+        REQUIRE(a->sp.p == b->sp.p);
+    }
+    CHECK(hits > 300);
+    // Changing the triangles themselves rebuilds.
+    SceneDesc retri = edited;
+    std::swap(retri.meshes.edit(0).indices[0], retri.meshes.edit(0).indices[1]);
+    auto rebuilt = bake(retri, true, false, refit.get());
+    CHECK(rebuilt->geometries_refit() == 0);
+    CHECK(rebuilt->geometries_built() == 1);
+}
