@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,6 +41,10 @@ std::optional<CameraDesc> choose_camera(const SceneDesc& scene, const std::strin
         double dist = radius / std::sin(glm::radians(c.vfov_deg / 2.0));
         c.target = center;
         c.position = center + Vec3d(0.0, 0.0, dist);
+        // A model flat in Y (a ground plane, a sheet) is invisible edge-on: look down at it.
+        const Vec3d ext = hi - lo;
+        if (is_finite(ext) && ext.y <= 0.05 * std::max(ext.x, ext.z))
+            c.position = center + dist * Vec3d(0.0, std::sin(glm::radians(50.0)), std::cos(glm::radians(50.0)));
         return c;
     }
     for (const CameraDesc& c : scene.cameras)
