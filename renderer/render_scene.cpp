@@ -485,7 +485,6 @@ SurfaceInteraction RenderScene::make_interaction(const HitCtx& h, float t) const
     TriangleHit th{t, 1.0f - h.b1 - h.b2, h.b1, h.b2};
     // Object space first; then the point with its error, and the normals, go to world space.
     SurfacePoint sp = triangle_point(th, tl.p0, tl.p1, tl.p2);
-    Vec3 ns = sp.ng;
     auto to_world_n = [&](const Vec3& n) {
         if (in.identity) return n;
         Vec3 w = in.normal_to_world(n);
@@ -507,7 +506,6 @@ SurfaceInteraction RenderScene::make_interaction(const HitCtx& h, float t) const
         Vec3 n = th.b0 * g.normals[v0] + th.b1 * g.normals[v1] + th.b2 * g.normals[v2];
         float len = glm::length(n);
         if (len > 0.0f && std::isfinite(len)) si.ns = to_world_n(n / len);
-        (void)ns;
         si.uv = th.b0 * g.uvs[v0] + th.b1 * g.uvs[v1] + th.b2 * g.uvs[v2];
         si.uv1 = th.b0 * g.uvs1[v0] + th.b1 * g.uvs1[v1] + th.b2 * g.uvs1[v2];
         si.color = th.b0 * g.colors[v0] + th.b1 * g.colors[v1] + th.b2 * g.colors[v2];

@@ -13,31 +13,15 @@
 #include "renderer/camera.h"
 #include "renderer/denoise.h"
 #include "ui/render_controller.h"
+#include "controller_test_util.h"
 
 using namespace ptcr;
 using namespace ptcr::ui;
+using ptcr::ui::test::small_settings;
+using ptcr::ui::test::wait_for;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-template <class F>
-bool wait_for(F pred, double seconds = 60.0) {
-    auto t0 = Clock::now();
-    while (!pred()) {
-        if (std::chrono::duration<double>(Clock::now() - t0).count() > seconds) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return true;
-}
-
-ViewRenderSettings tiny_settings() {
-    ViewRenderSettings s;
-    s.max_spp = 8;
-    s.max_pass_spp = 4;
-    s.threads = 1;
-    s.integrator.max_bounces = 3;
-    return s;
-}
 
 /// A controller rendering the Cornell box at w x h.
 void start(RenderController& rc, const ViewRenderSettings& s, int w, int h) {
@@ -53,7 +37,7 @@ bool done(const RenderController& rc) { return rc.idle() && rc.image().request =
 }  // namespace
 
 TEST_CASE("Pausing and resuming continues the accumulation and equals an uninterrupted render", "[viewer]") {
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     s.max_spp = 256;
     s.max_pass_spp = 1;  // many short passes, so that the pause comes in the middle
     const int w = 48, h = 32;
@@ -96,7 +80,7 @@ TEST_CASE("Pausing and resuming continues the accumulation and equals an uninter
 
 TEST_CASE("Raising the spp limit of a finished render continues it; a camera move restarts", "[viewer]") {
     RenderController rc;
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     start(rc, s, 32, 24);
     REQUIRE(wait_for([&] { return done(rc); }));
     const RenderStats a = rc.stats();
@@ -122,7 +106,7 @@ TEST_CASE("Raising the spp limit of a finished render continues it; a camera mov
 
 TEST_CASE("A noise target stops the render at the first pass that reaches it", "[viewer]") {
     RenderController rc;
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     s.max_spp = 0;
     s.max_seconds = 60.0;  // only a safety net
     s.max_pass_spp = 2;
@@ -164,7 +148,7 @@ TEST_CASE("A noise target stops the render at the first pass that reaches it", "
 
 TEST_CASE("A time limit stops the render and says so", "[viewer]") {
     RenderController rc;
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     s.max_spp = 0;
     s.max_seconds = 0.3;
     start(rc, s, 32, 24);
@@ -176,7 +160,7 @@ TEST_CASE("A time limit stops the render and says so", "[viewer]") {
 
 TEST_CASE("Denoise settings change the shown image without restarting the render", "[viewer]") {
     RenderController rc;
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     s.max_spp = 16;
     start(rc, s, 48, 32);
     REQUIRE(wait_for([&] { return done(rc); }));
@@ -234,7 +218,7 @@ TEST_CASE("While rendering, denoising follows a doubling spp schedule, not every
     d.mode = DenoiseMode::ATrous;
     d.params.iterations = 2;
     rc.set_denoise(d);
-    ViewRenderSettings s = tiny_settings();
+    ViewRenderSettings s = small_settings();
     s.max_spp = 64;
     s.max_pass_spp = 1;
     start(rc, s, 32, 24);

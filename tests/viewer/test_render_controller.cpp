@@ -11,32 +11,15 @@
 #include "ui/camera_controller.h"
 #include "renderer/error_metrics.h"
 #include "ui/render_controller.h"
+#include "controller_test_util.h"
 
 using namespace ptcr;
 using namespace ptcr::ui;
+using ptcr::ui::test::small_settings;
+using ptcr::ui::test::wait_for;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-/// Polls until `pred` holds or `seconds` pass.
-template <class F>
-bool wait_for(F pred, double seconds = 30.0) {
-    auto t0 = Clock::now();
-    while (!pred()) {
-        if (std::chrono::duration<double>(Clock::now() - t0).count() > seconds) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return true;
-}
-
-ViewRenderSettings small_settings() {
-    ViewRenderSettings s;
-    s.max_spp = 8;
-    s.max_pass_spp = 4;
-    s.threads = 1;
-    s.integrator.max_bounces = 3;
-    return s;
-}
 
 std::shared_ptr<const SceneDesc> cornell() { return std::make_shared<const SceneDesc>(make_cornell_box()); }
 
