@@ -103,6 +103,12 @@ struct Instance {
     /// Builds the transform part from an object's world-from-object matrix.
     void set_transform(const Mat4d& world_from_object);
     Vec3 normal_to_world(const Vec3& n) const;
+    /// Local triangle `p` in world space.
+    TriangleVerts world_triangle(uint32_t p) const {
+        const TriangleVerts& t = geom->tris[p];
+        if (identity) return t;
+        return {to_world.point(t.p0), to_world.point(t.p1), to_world.point(t.p2)};
+    }
 };
 
 }  // namespace ptcr

@@ -188,10 +188,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
                 if (!per_tri) break;
                 continue;
             }
-            const TriangleVerts& lt = g.tris[p];
-            TriangleVerts t = in.identity ? lt
-                                          : TriangleVerts{in.to_world.point(lt.p0), in.to_world.point(lt.p1),
-                                                          in.to_world.point(lt.p2)};
+            const TriangleVerts t = in.world_triangle(p);
             Light l;
             l.kind = LightKind::Triangle;
             l.prim = in.prim_base + p;
@@ -258,19 +255,14 @@ size_t RenderScene::instance_of(uint32_t prim) const {
 
 TriangleVerts RenderScene::triangle(uint32_t prim) const {
     const Instance& in = instances_[instance_of(prim)];
-    const TriangleVerts& t = in.geom->tris[prim - in.prim_base];
-    if (in.identity) return t;
-    return {in.to_world.point(t.p0), in.to_world.point(t.p1), in.to_world.point(t.p2)};
+    return in.world_triangle(prim - in.prim_base);
 }
 
 std::vector<TriangleVerts> RenderScene::world_triangles() const {
     std::vector<TriangleVerts> out;
     out.reserve(ntri_);
     for (const Instance& in : instances_)
-        for (const TriangleVerts& t : in.geom->tris)
-            out.push_back(in.identity ? t
-                                      : TriangleVerts{in.to_world.point(t.p0), in.to_world.point(t.p1),
-                                                      in.to_world.point(t.p2)});
+        for (uint32_t p = 0; p < in.geom->size(); ++p) out.push_back(in.world_triangle(p));
     return out;
 }
 
@@ -413,10 +405,7 @@ std::optional<SurfaceInteraction> RenderScene::intersect(const Ray& caller_ray, 
             const Instance& in = instances_[e];
             for (uint32_t p = 0; p < in.geom->size(); ++p) {
                 if (in.prim_base + p == ray.skip_prim || in.prim_base + p == ray.skip_prim_end) continue;
-                const TriangleVerts& lt = in.geom->tris[p];
-                const TriangleVerts tv = in.identity ? lt
-                                                     : TriangleVerts{in.to_world.point(lt.p0), in.to_world.point(lt.p1),
-                                                                     in.to_world.point(lt.p2)};
+                const TriangleVerts tv = in.world_triangle(p);
                 auto h = intersect_triangle(ray, t_max, tv.p0, tv.p1, tv.p2, ray.skip_prim == kNoPrim);
                 if (!h || !(h->t < t_max)) continue;
                 t_max = t = h->t;
