@@ -48,6 +48,8 @@ void add_bench_command(CLI::App& app, BenchOptions& opt) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--max-leaf", opt.max_leaf, "Builder knob: largest leaf (default 8)")->check(CLI::Range(1, 64));
     cmd->add_flag("--no-check", opt.no_check, "Skip the hit comparison (profiling)");
+    cmd->add_option("--repeat", opt.repeat, "Each timing is the best of N runs (default 3; a shared machine's load only slows runs down)")
+        ->check(CLI::Range(1, 100));
     cmd->add_flag("--sweep-only", opt.sweep_only, "Run only the sweep");
 }
 
@@ -373,7 +375,7 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
         std::printf("  wide BVH work per ray (nodes visited + primitives tested): primary %.1f, diffuse %.1f\n", work[0],
                     work[1]);
     }
-    std::printf("  Mrays/s per wall-clock second and per CPU-second (the latter is robust on a loaded machine)\n");
+    std::printf("  Mrays/s per wall-clock second and per CPU-second (the latter is robust on a loaded machine), best of %d runs\n", opt.repeat);
     std::printf("  %-8s %-8s %10s %10s %10s %10s %9s  %s\n", "backend", "rays", "1T wall", "1T cpu", "NT wall", "NT cpu",
                 "vs embree", "hits differ");
     std::vector<double> embree_1t(3, 0.0);  // embree runs first, so the others compare with it
@@ -413,10 +415,12 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
             Rate rate[2];
             const int tcounts[2] = {1, threads};
             for (int ti = 0; ti < 2; ++ti) {
-                if (kind.shadow) {
-                    rate[ti] = run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.any(r.ray, r.t_max) ? 1 : 0; });
-                } else {
-                    rate[ti] = run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+                for (int rep = 0; rep < opt.repeat; ++rep) {  // the best run: load only ever slows one down
+                    Rate got = kind.shadow
+                        ? run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.any(r.ray, r.t_max) ? 1 : 0; })
+                        : run_rays(rays, tcounts[ti], [&](const BenchRay& r) { return be.closest(r.ray, r.t_max).prim != kNoPrim ? 1 : 0; });
+                    rate[ti].wall = std::max(rate[ti].wall, got.wall);
+                    rate[ti].cpu = std::max(rate[ti].cpu, got.cpu);
                 }
                 records.push_back({{"scene", name}, {"triangles", s.triangle_count()}, {"spheres", s.sphere_count()},
                                    {"backend", be.name}, {"rays", kind.name}, {"threads", tcounts[ti]},

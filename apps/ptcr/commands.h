@@ -82,6 +82,7 @@ struct BenchOptions {
     bool no_embree = false;
     bool sweep = false, sweep_only = false;
     bool no_check = false;
+    int repeat = 3;  ///< each timing is the best of this many runs
     int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
     double sah_traversal_cost = 0.0;
     int leaf_block = 0;               ///< 0 = the renderer's default
