@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "renderer/wide_bvh_kernels.h"
 
@@ -50,20 +51,25 @@ Range subtree_range(const std::vector<BvhNode>& nodes, uint32_t i, std::vector<R
 template <int W>
 struct Collapser {
     using Node = WideNodeT<W>;
+    using Line = WideBvh::Line;
+    static constexpr uint32_t kNodeLines = sizeof(Node) / sizeof(Line);
+    static constexpr uint32_t kPacketLines = sizeof(TriPacket) / sizeof(Line);
     const Bvh& bin;
     const Vec3* verts;
     uint32_t ntri;
     std::vector<Range> ranges;
-    Node* nodes = nullptr;      // sized by count() beforehand, filled in place
-    std::vector<TriPacket>* packets = nullptr;  // reserved by count(), appended in order
-    uint32_t n_nodes = 0, n_packets = 0;
+    Line* mem = nullptr;  // sized by count() beforehand, filled in place, depth first
+    uint32_t cursor = 0;  // next free line
 
     bool is_leaf(uint32_t i) const {
         return bin.nodes()[i].count > 0 || ranges[i].count <= kPacketPrims;
     }
 
+    Node& node_at(uint32_t line) { return *reinterpret_cast<Node*>(mem + line); }
+
+    // Writes the packets of range `r` at the cursor; returns their first line.
     uint32_t make_packets(Range r) {
-        uint32_t first = n_packets;
+        const uint32_t first = cursor;
         const auto& order = bin.prim_order();
         for (uint32_t k = 0; k < r.count; k += 4) {
             TriPacket p{};
@@ -80,23 +86,10 @@ struct Collapser {
                 Vec3 c = glm::cross(t[2] - t[0], t[1] - t[0]);
                 if (glm::dot(c, c) != 0.0f) p.tri_mask[lane] = ~0u;
             }
-            packets->push_back(p);
-            ++n_packets;
+            std::memcpy(mem + cursor, &p, sizeof p);
+            cursor += kPacketLines;
         }
         return first;
-    }
-
-    void set_child(uint32_t node, int slot, uint32_t bin_index) {
-        const BvhNode& b = bin.nodes()[bin_index];
-        for (int a = 0; a < 3; ++a) {
-            nodes[node].lo[a][slot] = b.lo[a];
-            nodes[node].hi[a][slot] = b.hi[a];
-        }
-        if (is_leaf(bin_index)) {
-            uint32_t first = make_packets(ranges[bin_index]);
-            nodes[node].child[slot] = Node::kLeafBit | first;
-            nodes[node].packets[slot] = n_packets - first;
-        }
     }
 
     static Node empty_node() {
@@ -130,24 +123,27 @@ struct Collapser {
         return nk;
     }
 
-    // Nodes and packets the collapse of the binary inner node `i` makes.
-    void count(uint32_t i, size_t& nn, size_t& np) const {
-        ++nn;
+    // Lines the collapse of the binary inner node `i` takes.
+    size_t count(uint32_t i) const {
+        size_t lines = kNodeLines;
         uint32_t kids[W];
         int nk = select(i, kids);
         for (int k = 0; k < nk; ++k) {
-            if (is_leaf(kids[k])) np += (ranges[kids[k]].count + 3) / 4;
-            else count(kids[k], nn, np);
+            if (is_leaf(kids[k])) lines += kPacketLines * ((ranges[kids[k]].count + 3) / 4);
+            else lines += count(kids[k]);
         }
+        return lines;
     }
 
-    // Fills wide node `index` from the binary inner node `i`. The leaf children's packets, and
-    // then the inner children's nodes, are allocated next to each other: siblings share cache
-    // lines and DRAM pages, and one prefetch covers them.
-    void collapse(uint32_t index, uint32_t i) {
+    // Writes the wide node made from the binary inner node `i` at the cursor, then the packets
+    // of its leaf children, then its inner children's subtrees. Returns the node's line and, in
+    // *leaf_packets, how many packets follow it.
+    uint32_t collapse(uint32_t i, uint32_t* leaf_packets) {
         uint32_t kids[W];
         int nk = select(i, kids);
-        nodes[index] = empty_node();
+        const uint32_t at = cursor;
+        cursor += kNodeLines;
+        Node n = empty_node();
         // The leaf children's triangles lie anywhere in the vertex array: request them all
         // before gathering them into packets, so that their cache misses overlap.
         const auto& order = bin.prim_order();
@@ -161,88 +157,117 @@ struct Collapser {
                 __builtin_prefetch(v + 3 * sizeof(Vec3) - 1);
             }
         }
-        uint32_t inner_first = n_nodes;
-        uint32_t n_inner = 0;
         for (int k = 0; k < nk; ++k) {
-            set_child(index, k, kids[k]);
-            if (!is_leaf(kids[k])) {
-                nodes[index].child[k] = inner_first + n_inner++;
-                nodes[index].packets[k] = 0;
+            const BvhNode& b = bin.nodes()[kids[k]];
+            for (int a = 0; a < 3; ++a) {
+                n.lo[a][k] = b.lo[a];
+                n.hi[a][k] = b.hi[a];
+            }
+            if (is_leaf(kids[k])) {
+                const uint32_t first = make_packets(ranges[kids[k]]);
+                n.child[k] = Node::kLeafBit | first;
+                n.packets[k] = (cursor - first) / kPacketLines;
             }
         }
-        n_nodes += n_inner;
-        for (int k = 0, j = 0; k < nk; ++k)
-            if (!is_leaf(kids[k])) collapse(inner_first + uint32_t(j++), kids[k]);
+        *leaf_packets = (cursor - at - kNodeLines) / kPacketLines;
+        for (int k = 0; k < nk; ++k)
+            if (!is_leaf(kids[k])) n.child[k] = collapse(kids[k], &n.packets[k]);
+        node_at(at) = n;
+        return at;
     }
 
-    // Sizes `out_nodes` and `out_packets` exactly (a counting pass) and fills them in place.
-    void run(std::vector<Node>& out_nodes, std::vector<TriPacket>& out_packets) {
-        size_t nn = 0, np = 0;
+    // Sizes `out` exactly (a counting pass) and fills it in place.
+    template <class Vec>
+    void run(Vec& out) {
+        const size_t lines = is_leaf(0) ? kNodeLines + kPacketLines * ((ranges[0].count + 3) / 4) : count(0);
+        out.resize(lines);  // left uninitialized: every line is written below
+        mem = out.data();
+        cursor = 0;
         if (is_leaf(0)) {
-            nn = 1;
-            np = (ranges[0].count + 3) / 4;
+            Node n = empty_node();
+            cursor = kNodeLines;
+            const BvhNode& b = bin.nodes()[0];
+            for (int a = 0; a < 3; ++a) { n.lo[a][0] = b.lo[a]; n.hi[a][0] = b.hi[a]; }
+            const uint32_t first = make_packets(ranges[0]);
+            n.child[0] = Node::kLeafBit | first;
+            n.packets[0] = (cursor - first) / kPacketLines;
+            node_at(0) = n;
         } else {
-            count(0, nn, np);
-        }
-        out_nodes.resize(nn);
-        out_packets.reserve(np);  // not resized: zeroing 190 bytes per packet first costs time
-        nodes = out_nodes.data();
-        packets = &out_packets;
-        n_nodes = 1;
-        if (is_leaf(0)) {
-            nodes[0] = empty_node();
-            set_child(0, 0, 0);
-        } else {
-            collapse(0, 0);
+            uint32_t leaf_packets = 0;
+            collapse(0, &leaf_packets);
         }
     }
 };
 
 template <int W>
-void stats_of(const std::vector<WideNodeT<W>>& nodes, WideBvhStats& s) {
+struct TreeWalk {
     using Node = WideNodeT<W>;
-    s.nodes = nodes.size();
-    s.bytes += s.nodes * sizeof(Node);
-    if (nodes.empty()) return;
-    auto box = [](const Node& n, int k) {
+    const WideBvh::Line* mem;
+    const Node& node(uint32_t line) const { return *reinterpret_cast<const Node*>(mem + line); }
+    const TriPacket* packets(uint32_t child) const {
+        return reinterpret_cast<const TriPacket*>(mem + (child & ~Node::kLeafBit));
+    }
+    static Aabb box(const Node& n, int k) {
         return Aabb{Vec3(n.lo[0][k], n.lo[1][k], n.lo[2][k]), Vec3(n.hi[0][k], n.hi[1][k], n.hi[2][k])};
-    };
+    }
+    // Nodes, packets, lanes used and the SAH sum (child areas relative to `ra`) under `line`.
+    void stats(uint32_t line, double ra, WideBvhStats& s, double& cost) const {
+        const Node& n = node(line);
+        ++s.nodes;
+        for (int k = 0; k < W; ++k) {
+            const uint32_t c = n.child[k];
+            if (c == Node::kEmpty) continue;
+            const double a = double(box(n, k).area()) / ra;
+            if (c & Node::kLeafBit) {
+                cost += a * double(n.packets[k]);
+                s.packets += n.packets[k];
+                const TriPacket* p = packets(c);
+                for (uint32_t q = 0; q < n.packets[k]; ++q)
+                    for (int l = 0; l < 4; ++l) s.lanes_used += p[q].prim[l] != kNoPrim ? 1 : 0;
+            } else {
+                cost += a;
+                stats(c, ra, s, cost);
+            }
+        }
+    }
+};
+
+template <int W>
+void stats_of(const WideBvh::Line* mem, WideBvhStats& s) {
+    using Node = WideNodeT<W>;
+    TreeWalk<W> walk{mem};
+    const Node& root_node = walk.node(0);
     Aabb root;
     for (int k = 0; k < W; ++k)
-        if (nodes[0].child[k] != Node::kEmpty) root.grow(box(nodes[0], k));
-    double ra = root.area() > 0.0f ? double(root.area()) : 1.0;
+        if (root_node.child[k] != Node::kEmpty) root.grow(TreeWalk<W>::box(root_node, k));
+    const double ra = root.area() > 0.0f ? double(root.area()) : 1.0;
     double cost = 1.0;  // the root node
-    for (const Node& n : nodes)
-        for (int k = 0; k < W; ++k) {
-            if (n.child[k] == Node::kEmpty) continue;
-            double a = double(box(n, k).area()) / ra;
-            cost += a * (n.child[k] & Node::kLeafBit ? double(n.packets[k]) : 1.0);
-        }
+    walk.stats(0, ra, s, cost);
     s.sah_cost = cost;
+    s.bytes = s.nodes * sizeof(Node) + s.packets * sizeof(TriPacket);
 }
 
 // ---- the traversal entry points, one per kernel: each inlines the traversal loop -------------
+using Line = WideBvh::Line;
 template <int W, bool kAny>
-bool trav_scalar(const WideNodeT<W>* n, const TriPacket* p, const Ray& ray, float t_max, WideHit* hit,
-                 const OtherPrimTest& other) {
-    return traverse<ScalarKernel<W>, kAny>(n, p, ray, t_max, hit, other);
+bool trav_scalar(const Line* m, const Ray& ray, float t_max, WideHit* hit, const OtherPrimTest& other) {
+    return traverse<ScalarKernel<W>, kAny>(m, ray, t_max, hit, other);
 }
 template <int W>
-uint32_t cost_scalar(const WideNodeT<W>* n, const TriPacket* p, const Ray& ray, float t_max, const OtherPrimTest& other) {
+uint32_t cost_scalar(const Line* m, const Ray& ray, float t_max, const OtherPrimTest& other) {
     uint32_t cost = 0;
-    traverse<ScalarKernel<W>, false, true>(n, p, ray, t_max, nullptr, other, &cost);
+    traverse<ScalarKernel<W>, false, true>(m, ray, t_max, nullptr, other, &cost);
     return cost;
 }
 
 #if PTCR_WIDE_SSE2
 template <bool kAny>
-bool trav_sse(const WideNode* n, const TriPacket* p, const Ray& ray, float t_max, WideHit* hit,
-              const OtherPrimTest& other) {
-    return traverse<SseKernel, kAny>(n, p, ray, t_max, hit, other);
+bool trav_sse(const Line* m, const Ray& ray, float t_max, WideHit* hit, const OtherPrimTest& other) {
+    return traverse<SseKernel, kAny>(m, ray, t_max, hit, other);
 }
-uint32_t cost_sse(const WideNode* n, const TriPacket* p, const Ray& ray, float t_max, const OtherPrimTest& other) {
+uint32_t cost_sse(const Line* m, const Ray& ray, float t_max, const OtherPrimTest& other) {
     uint32_t cost = 0;
-    traverse<SseKernel, false, true>(n, p, ray, t_max, nullptr, other, &cost);
+    traverse<SseKernel, false, true>(m, ray, t_max, nullptr, other, &cost);
     return cost;
 }
 #endif
@@ -251,14 +276,14 @@ uint32_t cost_sse(const WideNode* n, const TriPacket* p, const Ray& ray, float t
 // `flatten`: the AVX2 box kernel (target avx2) can only be inlined into a function that has
 // the target too, so the whole loop is inlined here.
 template <bool kAny>
-__attribute__((target("avx2"), flatten)) bool trav_avx2(const WideNode8* n, const TriPacket* p, const Ray& ray,
-                                                        float t_max, WideHit* hit, const OtherPrimTest& other) {
-    return traverse<Avx2Kernel, kAny>(n, p, ray, t_max, hit, other);
+__attribute__((target("avx2"), flatten)) bool trav_avx2(const Line* m, const Ray& ray, float t_max, WideHit* hit,
+                                                        const OtherPrimTest& other) {
+    return traverse<Avx2Kernel, kAny>(m, ray, t_max, hit, other);
 }
-__attribute__((target("avx2"), flatten)) uint32_t cost_avx2(const WideNode8* n, const TriPacket* p, const Ray& ray,
-                                                            float t_max, const OtherPrimTest& other) {
+__attribute__((target("avx2"), flatten)) uint32_t cost_avx2(const Line* m, const Ray& ray, float t_max,
+                                                            const OtherPrimTest& other) {
     uint32_t cost = 0;
-    traverse<Avx2Kernel, false, true>(n, p, ray, t_max, nullptr, other, &cost);
+    traverse<Avx2Kernel, false, true>(m, ray, t_max, nullptr, other, &cost);
     return cost;
 }
 #endif
@@ -285,9 +310,7 @@ const char* WideBvh::isa() const {
 }
 
 void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width) {
-    nodes4_.clear();
-    nodes8_.clear();
-    packets_.clear();
+    mem_.clear();
     ntri_ = ntri;
     width_ = 0;
     if (binary.empty()) return;
@@ -295,10 +318,10 @@ void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, Wid
     subtree_range(binary.nodes(), 0, ranges);
     const bool eight = width != WideWidth::Four && cpu_has_avx2();
     if (eight) {
-        Collapser<8>{binary, tri_verts, ntri, std::move(ranges)}.run(nodes8_, packets_);
+        Collapser<8>{binary, tri_verts, ntri, std::move(ranges)}.run(mem_);
         width_ = 8;
     } else {
-        Collapser<4>{binary, tri_verts, ntri, std::move(ranges)}.run(nodes4_, packets_);
+        Collapser<4>{binary, tri_verts, ntri, std::move(ranges)}.run(mem_);
         width_ = 4;
     }
 }
@@ -313,12 +336,11 @@ void WideBvh::build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint
 }
 
 namespace {
-// Refits node `ni` of a width-W tree and returns the union of its child boxes.
+// Refits the node at `line` of a width-W tree and returns the union of its child boxes.
 template <int W>
-Aabb refit_node(std::vector<WideNodeT<W>>& nodes, std::vector<TriPacket>& packets, uint32_t ni,
-                const Vec3* verts, uint32_t ntri) {
+Aabb refit_node(WideBvh::Line* mem, uint32_t line, const Vec3* verts, uint32_t ntri) {
     using Node = WideNodeT<W>;
-    Node& n = nodes[ni];
+    Node& n = *reinterpret_cast<Node*>(mem + line);
     Aabb total;
     for (int c = 0; c < W; ++c) {
         const uint32_t ch = n.child[c];
@@ -326,8 +348,8 @@ Aabb refit_node(std::vector<WideNodeT<W>>& nodes, std::vector<TriPacket>& packet
         Aabb b;
         if (ch & Node::kLeafBit) {
             bool other = false;
-            const uint32_t first = ch & ~Node::kLeafBit;
-            for (uint32_t k = first; k < first + n.packets[c]; ++k) {
+            TriPacket* packets = reinterpret_cast<TriPacket*>(mem + (ch & ~Node::kLeafBit));
+            for (uint32_t k = 0; k < n.packets[c]; ++k) {
                 TriPacket& pk = packets[k];
                 for (int lane = 0; lane < 4; ++lane) {
                     const uint32_t prim = pk.prim[lane];
@@ -345,7 +367,7 @@ Aabb refit_node(std::vector<WideNodeT<W>>& nodes, std::vector<TriPacket>& packet
             // Other primitives do not move: keep the part of the old box they needed.
             if (other) b.grow(Aabb{Vec3(n.lo[0][c], n.lo[1][c], n.lo[2][c]), Vec3(n.hi[0][c], n.hi[1][c], n.hi[2][c])});
         } else {
-            b = refit_node(nodes, packets, ch, verts, ntri);
+            b = refit_node<W>(mem, ch, verts, ntri);
         }
         for (int a = 0; a < 3; ++a) {
             n.lo[a][c] = b.lo[a];
@@ -358,66 +380,64 @@ Aabb refit_node(std::vector<WideNodeT<W>>& nodes, std::vector<TriPacket>& packet
 }  // namespace
 
 void WideBvh::refit(const Vec3* tri_verts) {
-    if (width_ == 8 && !nodes8_.empty()) refit_node(nodes8_, packets_, 0, tri_verts, ntri_);
-    else if (width_ == 4 && !nodes4_.empty()) refit_node(nodes4_, packets_, 0, tri_verts, ntri_);
+    if (mem_.empty()) return;
+    if (width_ == 8) refit_node<8>(mem_.data(), 0, tri_verts, ntri_);
+    else if (width_ == 4) refit_node<4>(mem_.data(), 0, tri_verts, ntri_);
 }
 
 WideBvhStats WideBvh::stats() const {
     WideBvhStats s;
     s.width = width_;
-    s.packets = packets_.size();
-    for (const TriPacket& p : packets_)
-        for (uint32_t l = 0; l < 4; ++l) s.lanes_used += p.prim[l] != kNoPrim ? 1 : 0;
-    s.bytes = s.packets * sizeof(TriPacket);
-    if (width_ == 8) stats_of(nodes8_, s);
-    else stats_of(nodes4_, s);
+    if (mem_.empty()) return s;
+    if (width_ == 8) stats_of<8>(mem_.data(), s);
+    else stats_of<4>(mem_.data(), s);
     return s;
 }
 
 bool WideBvh::intersect(const Ray& ray, float t_max, WideHit* hit, OtherPrimTest other, bool scalar) const {
-    const TriPacket* p = packets_.data();
+    const Line* m = mem_.data();
     if (width_ == 8) {
 #if PTCR_WIDE_AVX2
-        if (!scalar) return trav_avx2<false>(nodes8_.data(), p, ray, t_max, hit, other);
+        if (!scalar) return trav_avx2<false>(m, ray, t_max, hit, other);
 #endif
-        return trav_scalar<8, false>(nodes8_.data(), p, ray, t_max, hit, other);
+        return trav_scalar<8, false>(m, ray, t_max, hit, other);
     }
     if (width_ == 0) return false;
 #if PTCR_WIDE_SSE2
-    if (!scalar) return trav_sse<false>(nodes4_.data(), p, ray, t_max, hit, other);
+    if (!scalar) return trav_sse<false>(m, ray, t_max, hit, other);
 #endif
-    return trav_scalar<4, false>(nodes4_.data(), p, ray, t_max, hit, other);
+    return trav_scalar<4, false>(m, ray, t_max, hit, other);
 }
 
 bool WideBvh::occluded(const Ray& ray, float t_max, OtherPrimTest other, bool scalar) const {
-    const TriPacket* p = packets_.data();
+    const Line* m = mem_.data();
     if (width_ == 8) {
 #if PTCR_WIDE_AVX2
-        if (!scalar) return trav_avx2<true>(nodes8_.data(), p, ray, t_max, nullptr, other);
+        if (!scalar) return trav_avx2<true>(m, ray, t_max, nullptr, other);
 #endif
-        return trav_scalar<8, true>(nodes8_.data(), p, ray, t_max, nullptr, other);
+        return trav_scalar<8, true>(m, ray, t_max, nullptr, other);
     }
     if (width_ == 0) return false;
 #if PTCR_WIDE_SSE2
-    if (!scalar) return trav_sse<true>(nodes4_.data(), p, ray, t_max, nullptr, other);
+    if (!scalar) return trav_sse<true>(m, ray, t_max, nullptr, other);
 #endif
-    return trav_scalar<4, true>(nodes4_.data(), p, ray, t_max, nullptr, other);
+    return trav_scalar<4, true>(m, ray, t_max, nullptr, other);
 }
 
 uint32_t WideBvh::traversal_cost(const Ray& ray, float t_max, OtherPrimTest other) const {
-    const TriPacket* p = packets_.data();
+    const Line* m = mem_.data();
     if (width_ == 8) {
 #if PTCR_WIDE_AVX2
-        return cost_avx2(nodes8_.data(), p, ray, t_max, other);
+        return cost_avx2(m, ray, t_max, other);
 #else
-        return cost_scalar<8>(nodes8_.data(), p, ray, t_max, other);
+        return cost_scalar<8>(m, ray, t_max, other);
 #endif
     }
     if (width_ == 0) return 0;
 #if PTCR_WIDE_SSE2
-    return cost_sse(nodes4_.data(), p, ray, t_max, other);
+    return cost_sse(m, ray, t_max, other);
 #else
-    return cost_scalar<4>(nodes4_.data(), p, ray, t_max, other);
+    return cost_scalar<4>(m, ray, t_max, other);
 #endif
 }
 

@@ -7,7 +7,14 @@
 // barycentrics bit for bit. Spheres share the tree: their lanes go to a callback.
 // A scalar path does the same traversal one child and one lane at a time; it is what runs
 // without SIMD and is selected explicitly by tests and benchmarks.
+//
+// Memory layout: nodes and packets share one array of cache lines, depth first, each node
+// followed by the packets of its leaf children. A node's leaves are thus next to it in memory
+// (one DRAM page, lines the hardware prefetcher fetches along), and descending into a node
+// prefetches the node and its leaves at once: the leaf test no longer waits for a second miss.
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "renderer/bvh.h"
@@ -16,12 +23,13 @@
 namespace ptcr {
 
 /// W child boxes per axis (SoA), then the children. 128 bytes for W = 4, 256 for W = 8.
+/// Children are line indices into the tree's array of 64-byte lines.
 template <int W>
 struct alignas(64) WideNodeT {
     float lo[3][W];         ///< child boxes, per axis then per child
     float hi[3][W];
-    uint32_t child[W];      ///< inner: node index; leaf: kLeafBit | first packet; kEmpty
-    uint32_t packets[W];    ///< leaf: number of packets
+    uint32_t child[W];      ///< inner: line of the node; leaf: kLeafBit | line of the first packet; kEmpty
+    uint32_t packets[W];    ///< leaf: number of packets; inner: packets stored right after that node
     static constexpr uint32_t kLeafBit = 0x80000000u;
     static constexpr uint32_t kEmpty = 0xffffffffu;
 };
@@ -104,10 +112,28 @@ public:
     /// True when the CPU runs the AVX2 path (8-wide nodes).
     static bool cpu_has_avx2();
 
+    /// One 64-byte cache line of the tree's storage.
+    struct alignas(64) Line {
+        unsigned char bytes[64];
+    };
+
 private:
-    std::vector<WideNode> nodes4_;
-    std::vector<WideNode8> nodes8_;
-    std::vector<TriPacket> packets_;
+    /// std::allocator that leaves elements uninitialized on resize: the builder writes every line.
+    template <class T>
+    struct NoInit : std::allocator<T> {
+        template <class U>
+        struct rebind {
+            using other = NoInit<U>;
+        };
+        NoInit() = default;
+        template <class U>
+        NoInit(const NoInit<U>&) {}
+        template <class U>
+        void construct(U* p) { ::new (static_cast<void*>(p)) U; }
+        template <class U, class... A>
+        void construct(U* p, A&&... a) { ::new (static_cast<void*>(p)) U(std::forward<A>(a)...); }
+    };
+    std::vector<Line, NoInit<Line>> mem_;  ///< nodes and packets; the root node at line 0
     uint32_t ntri_ = 0;
     int width_ = 0;  ///< 0: empty
 };

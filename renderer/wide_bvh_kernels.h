@@ -7,6 +7,7 @@
 // The AVX2 kernel carries __attribute__((target("avx2"))) and is only inlined into functions that
 // carry it too (wide_bvh.cpp); nothing here needs -mavx2 for the translation unit, so no AVX2
 // code leaks into inline functions shared with the rest of the program.
+#include <algorithm>
 #include <cstring>
 
 #include "renderer/triangle.h"
@@ -248,11 +249,11 @@ struct Avx2Kernel {
 // Tests the packets [first, first + count) and narrows t_max to the closest hit (kAny: stop at
 // the first hit). Returns true if something was hit. kCount adds the primitives tested to *cost.
 template <class K, bool kAny, bool kCount>
-__attribute__((always_inline)) inline bool test_leaf(const TriPacket* packets, uint32_t first, uint32_t count,
+__attribute__((always_inline)) inline bool test_leaf(const TriPacket* packets, uint32_t count,
                                                      const Ray& ray, const RayPre& r, float& t_max, WideHit& best,
                                                      const OtherPrimTest& other, uint32_t* cost) {
     bool found = false;
-    for (uint32_t p = first; p < first + count; ++p) {
+    for (uint32_t p = 0; p < count; ++p) {
         const TriPacket& pk = packets[p];
         if constexpr (kCount)
             for (int l = 0; l < 4; ++l) *cost += pk.prim[l] != kNoPrim ? 1u : 0u;
@@ -290,13 +291,17 @@ __attribute__((always_inline)) inline bool test_leaf(const TriPacket* packets, u
 // culled) or, with kAny, any hit (children in slot order, stops at the first hit; on the 8-wide
 // tree sorting them cost shadow rays more than it saved). kCount: *cost += nodes visited +
 // primitives tested.
+// Lines prefetched beyond a node when descending into it: the first of its leaf packets.
+inline constexpr uint32_t kLeafPrefetchLines = 12;
+
 template <class K, bool kAny, bool kCount = false>
-__attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes, const TriPacket* packets,
-                                                    const Ray& ray, float t_max, WideHit* out,
-                                                    const OtherPrimTest& other, uint32_t* cost = nullptr) {
+__attribute__((always_inline)) inline bool traverse(const WideBvh::Line* mem, const Ray& ray, float t_max,
+                                                    WideHit* out, const OtherPrimTest& other,
+                                                    uint32_t* cost = nullptr) {
     constexpr int W = K::W;
     constexpr int kStackSize = 64 * (W - 1) + 1;  // depth <= 64, at most W - 1 pushes per level
     using Node = WideNodeT<W>;
+    constexpr uint32_t kNodeLines = sizeof(Node) / 64;
     const RayPre r = precompute<W>(ray);
     uint32_t stack[kStackSize], stack_n[kStackSize];
     float stack_t[kStackSize];
@@ -310,7 +315,7 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
         uint32_t cur = stack[sp], npk = stack_n[sp];
         bool leaf = true;
         while (!(cur & Node::kLeafBit)) {
-            const Node& n = nodes[cur];
+            const Node& n = *reinterpret_cast<const Node*>(mem + cur);
             if constexpr (kCount) ++*cost;
             float dist[W];
             unsigned mask = K::boxes(n, r, t_max, dist);
@@ -319,6 +324,11 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
                 const int s = __builtin_ctz(mask);
                 cur = n.child[s];
                 npk = n.packets[s];
+                if (!(cur & Node::kLeafBit)) {  // the leaves stored after the node, with the node
+                    const char* line = reinterpret_cast<const char*>(mem + cur + kNodeLines);
+                    const uint32_t lines = std::min(3u * npk, kLeafPrefetchLines);
+                    for (uint32_t b = 0; b < lines; ++b) __builtin_prefetch(line + 64 * b);
+                }
                 continue;
             }
             int idx[W], k = 0;
@@ -333,16 +343,15 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
                 }
             }
             for (int j = 0; j < k; ++j) {  // the children's cache lines, while sorting out the rest
-                uint32_t c = n.child[idx[j]];
-                if (c & Node::kLeafBit) {
-                    const char* line = reinterpret_cast<const char*>(packets + (c & ~Node::kLeafBit));
-                    __builtin_prefetch(line);
-                    __builtin_prefetch(line + 64);
-                    __builtin_prefetch(line + 128);
-                } else {
-                    const char* line = reinterpret_cast<const char*>(nodes + c);
-                    for (size_t b = 0; b < sizeof(Node); b += 64) __builtin_prefetch(line + b);
-                }
+                const int s = idx[j];
+                const uint32_t c = n.child[s];
+                // A leaf: its first packet (the node's own prefetch asked for the rest). A node:
+                // the node and the first packets stored after it.
+                const uint32_t first = c & ~Node::kLeafBit;
+                const uint32_t lines = c & Node::kLeafBit ? 3u
+                                                          : kNodeLines + std::min(3u * n.packets[s], kLeafPrefetchLines);
+                const char* line = reinterpret_cast<const char*>(mem + first);
+                for (uint32_t b = 0; b < lines; ++b) __builtin_prefetch(line + 64 * b);
             }
             for (int j = k - 1; j >= 1; --j) {
                 int s = idx[j];
@@ -355,7 +364,8 @@ __attribute__((always_inline)) inline bool traverse(const WideNodeT<K::W>* nodes
             npk = n.packets[idx[0]];
         }
         if (!leaf) continue;
-        if (test_leaf<K, kAny, kCount>(packets, cur & ~Node::kLeafBit, npk, ray, r, t_max, best, other, cost)) {
+        const TriPacket* leaf_packets = reinterpret_cast<const TriPacket*>(mem + (cur & ~Node::kLeafBit));
+        if (test_leaf<K, kAny, kCount>(leaf_packets, npk, ray, r, t_max, best, other, cost)) {
             found = true;
             if (kAny) return true;
         }
