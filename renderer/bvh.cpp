@@ -5,6 +5,8 @@
 #include <cmath>
 #include <thread>
 
+#include "renderer/huge_pages.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -61,6 +63,8 @@ struct alignas(16) BuildPrim {
     // is a denormal, which would make the arithmetic slow).
     F4 centroid() const { return (F4::load(lo).xyz() + F4::load(hi)) * F4::splat(0.5f); }
 };
+// The builder's working array (28 MB for the dragon): huge pages spare it a page fault per 4 KiB.
+using PrimArray = std::vector<BuildPrim, HugePageAllocator<BuildPrim>>;
 
 struct Box4 {
     F4 lo = F4::splat(kInfinity), hi = F4::splat(-kInfinity);
@@ -83,7 +87,7 @@ constexpr uint32_t kParallelMinPrims = 16384;
 constexpr int kMaxBins = 64;
 
 // Bounds and centroid bounds of prims[begin, end).
-void range_bounds(const std::vector<BuildPrim>& prims, uint32_t begin, uint32_t end, Box4& box, Box4& cbox) {
+void range_bounds(const PrimArray& prims, uint32_t begin, uint32_t end, Box4& box, Box4& cbox) {
     for (uint32_t i = begin; i < end; ++i) {
         box.grow(F4::load(prims[i].lo), F4::load(prims[i].hi));
         cbox.grow(prims[i].centroid());
@@ -92,7 +96,7 @@ void range_bounds(const std::vector<BuildPrim>& prims, uint32_t begin, uint32_t 
 
 struct Builder {
     const BvhBuildOptions& opt;
-    std::vector<BuildPrim>& prims;
+    PrimArray& prims;
     std::vector<BvhNode>& nodes;
     int parallel_depth = 0;  // levels of the recursion that may still fork a thread
     int max_depth = 0;
@@ -271,7 +275,7 @@ void Bvh::build(const std::vector<Aabb>& bounds, const BvhBuildOptions& options)
         depth_ = bvh_detail::build_spatial(bounds, options, nodes_, prim_order_);
         return;
     }
-    std::vector<BuildPrim> prims;
+    PrimArray prims;
     prims.reserve(bounds.size());
     for (size_t i = 0; i < bounds.size(); ++i) {
         const Aabb& b = bounds[i];

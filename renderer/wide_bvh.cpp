@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include "renderer/wide_bvh_kernels.h"
 
@@ -57,7 +58,7 @@ struct Collapser {
     const Bvh& bin;
     const Vec3* verts;
     uint32_t ntri;
-    std::vector<Range> ranges;
+    const std::vector<Range>& ranges;
     Line* mem = nullptr;  // sized by count() beforehand, filled in place, depth first
     uint32_t cursor = 0;  // next free line
 
@@ -176,9 +177,70 @@ struct Collapser {
         return at;
     }
 
+    // As collapse, with up to `threads` threads: the inner children's subtrees go where the
+    // sequential collapse would put them (their sizes are counted first), so the array is the
+    // same for any thread count; groups of them are filled on their own threads.
+    uint32_t collapse_parallel(uint32_t i, uint32_t* leaf_packets, int threads) {
+        if (threads <= 1) return collapse(i, leaf_packets);
+        uint32_t kids[W];
+        const int nk = select(i, kids);
+        // This node and its leaves, as collapse() writes them, but no inner subtree yet.
+        const uint32_t at = cursor;
+        cursor += kNodeLines;
+        Node n = empty_node();
+        for (int k = 0; k < nk; ++k) {
+            const BvhNode& b = bin.nodes()[kids[k]];
+            for (int a = 0; a < 3; ++a) { n.lo[a][k] = b.lo[a]; n.hi[a][k] = b.hi[a]; }
+            if (is_leaf(kids[k])) {
+                const uint32_t first = make_packets(ranges[kids[k]]);
+                n.child[k] = Node::kLeafBit | first;
+                n.packets[k] = (cursor - first) / kPacketLines;
+            }
+        }
+        *leaf_packets = (cursor - at - kNodeLines) / kPacketLines;
+        uint32_t offset[W];
+        size_t lines[W], total = 0;
+        for (int k = 0; k < nk; ++k) {
+            if (is_leaf(kids[k])) continue;
+            offset[k] = cursor + uint32_t(total);
+            lines[k] = count(kids[k]);
+            total += lines[k];
+        }
+        // Two groups of about equal size, in slot order.
+        size_t half = 0;
+        int split = nk;
+        for (int k = 0; k < nk; ++k) {
+            if (is_leaf(kids[k])) continue;
+            if (half > 0 && 2 * (half + lines[k]) > total + lines[k]) { split = k; break; }
+            half += lines[k];
+        }
+        auto run_group = [&](int from, int to, int group_threads) {
+            int inner = 0;
+            for (int k = from; k < to; ++k) inner += is_leaf(kids[k]) ? 0 : 1;
+            for (int k = from; k < to; ++k) {
+                if (is_leaf(kids[k])) continue;
+                Collapser sub = *this;
+                sub.cursor = offset[k];
+                n.child[k] = inner == 1 ? sub.collapse_parallel(kids[k], &n.packets[k], group_threads)
+                                        : sub.collapse(kids[k], &n.packets[k]);
+            }
+        };
+        const int t_second = threads / 2, t_first = threads - t_second;
+        if (split < nk) {
+            std::thread worker([&] { run_group(split, nk, t_second); });
+            run_group(0, split, t_first);
+            worker.join();
+        } else {
+            run_group(0, nk, threads);  // one inner child: it gets all the threads
+        }
+        cursor += uint32_t(total);
+        node_at(at) = n;
+        return at;
+    }
+
     // Sizes `out` exactly (a counting pass) and fills it in place.
     template <class Vec>
-    void run(Vec& out) {
+    void run(Vec& out, int threads) {
         const size_t lines = is_leaf(0) ? kNodeLines + kPacketLines * ((ranges[0].count + 3) / 4) : count(0);
         out.resize(lines);  // left uninitialized: every line is written below
         mem = out.data();
@@ -194,7 +256,7 @@ struct Collapser {
             node_at(0) = n;
         } else {
             uint32_t leaf_packets = 0;
-            collapse(0, &leaf_packets);
+            collapse_parallel(0, &leaf_packets, threads);
         }
     }
 };
@@ -309,7 +371,7 @@ const char* WideBvh::isa() const {
     return has_simd() ? "SSE2" : "scalar";
 }
 
-void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width) {
+void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width, int threads) {
     mem_.clear();
     ntri_ = ntri;
     width_ = 0;
@@ -317,11 +379,12 @@ void WideBvh::build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, Wid
     std::vector<Range> ranges(binary.nodes().size());
     subtree_range(binary.nodes(), 0, ranges);
     const bool eight = width != WideWidth::Four && cpu_has_avx2();
+    threads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
     if (eight) {
-        Collapser<8>{binary, tri_verts, ntri, std::move(ranges)}.run(mem_);
+        Collapser<8>{binary, tri_verts, ntri, ranges}.run(mem_, threads);
         width_ = 8;
     } else {
-        Collapser<4>{binary, tri_verts, ntri, std::move(ranges)}.run(mem_);
+        Collapser<4>{binary, tri_verts, ntri, ranges}.run(mem_, threads);
         width_ = 4;
     }
 }
@@ -332,7 +395,7 @@ void WideBvh::build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint
     BvhBuildOptions bo = options.binary;
     if (!bo.tri_verts) { bo.tri_verts = tri_verts; bo.ntri = ntri; }  // for spatial splits
     binary.build(bounds, bo);
-    build(binary, tri_verts, ntri, options.width);
+    build(binary, tri_verts, ntri, options.width, bo.threads);
 }
 
 namespace {

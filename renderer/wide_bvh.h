@@ -13,11 +13,10 @@
 // (one DRAM page, lines the hardware prefetcher fetches along), and descending into a node
 // prefetches the node and its leaves at once: the leaf test no longer waits for a second miss.
 #include <cstdint>
-#include <memory>
-#include <utility>
 #include <vector>
 
 #include "renderer/bvh.h"
+#include "renderer/huge_pages.h"
 #include "renderer/ray.h"
 
 namespace ptcr {
@@ -81,8 +80,10 @@ public:
     using BuildOptions = WideBvhBuildOptions;
 
     /// Collapses `binary` (built over triangles 0..ntri-1, then other primitives) into the wide
-    /// tree. `tri_verts` holds three vertices per triangle.
-    void build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width = WideWidth::Auto);
+    /// tree. `tri_verts` holds three vertices per triangle. `threads`: 0 = the hardware threads;
+    /// the tree does not depend on it.
+    void build(const Bvh& binary, const Vec3* tri_verts, uint32_t ntri, WideWidth width = WideWidth::Auto,
+               int threads = 0);
     /// Builds the binary tree over `bounds` (triangles first, then other primitives), collapses
     /// it and drops it: the caller keeps only the wide tree.
     void build(const std::vector<Aabb>& bounds, const Vec3* tri_verts, uint32_t ntri,
@@ -116,24 +117,14 @@ public:
     struct alignas(64) Line {
         unsigned char bytes[64];
     };
+    /// The tree's storage, nodes and packets (tests compare builds byte for byte).
+    const Line* storage() const { return mem_.data(); }
+    size_t storage_lines() const { return mem_.size(); }
 
 private:
-    /// std::allocator that leaves elements uninitialized on resize: the builder writes every line.
-    template <class T>
-    struct NoInit : std::allocator<T> {
-        template <class U>
-        struct rebind {
-            using other = NoInit<U>;
-        };
-        NoInit() = default;
-        template <class U>
-        NoInit(const NoInit<U>&) {}
-        template <class U>
-        void construct(U* p) { ::new (static_cast<void*>(p)) U; }
-        template <class U, class... A>
-        void construct(U* p, A&&... a) { ::new (static_cast<void*>(p)) U(std::forward<A>(a)...); }
-    };
-    std::vector<Line, NoInit<Line>> mem_;  ///< nodes and packets; the root node at line 0
+    /// Huge pages where the OS gives them; lines left uninitialized on resize (the builder
+    /// writes every line).
+    std::vector<Line, HugePageAllocator<Line>> mem_;  ///< nodes and packets; the root node at line 0
     uint32_t ntri_ = 0;
     int width_ = 0;  ///< 0: empty
 };

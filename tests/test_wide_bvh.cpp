@@ -4,6 +4,8 @@
 // it), and the scalar path on either.
 #include <catch2/catch.hpp>
 
+#include <cstring>
+
 #include "engine/mesh_shapes.h"
 #include "engine/scene_desc.h"
 #include "renderer/render_scene.h"
@@ -424,6 +426,28 @@ TEST_CASE("WideBvh: the one-call build equals collapsing a kept binary tree", "[
             REQUIRE(ha.prim == hb.prim);
             REQUIRE(ha.t == hb.t);
         }
+    }
+}
+
+TEST_CASE("WideBvh: the collapse on several threads writes the same bytes as on one", "[bvh][wide]") {
+    test::Rng rng(35);
+    Soup s = random_soup(rng, 20000, 30);
+    Bvh bin;
+    bin.build(s.bounds);
+    for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
+        WideBvh one;
+        one.build(bin, s.verts.data(), s.ntri, width, 1);
+        REQUIRE(one.storage_lines() > 0);
+        for (int threads : {2, 3, 4, 7}) {
+            INFO("width " << one.width() << ", threads " << threads);
+            WideBvh many;
+            many.build(bin, s.verts.data(), s.ntri, width, threads);
+            REQUIRE(many.storage_lines() == one.storage_lines());
+            CHECK(std::memcmp(many.storage(), one.storage(), one.storage_lines() * sizeof(WideBvh::Line)) == 0);
+        }
+        WideBvhStats st = one.stats();
+        CHECK(st.lanes_used == s.bounds.size());
+        CHECK(st.bytes == one.storage_lines() * sizeof(WideBvh::Line));  // every line is a node or a packet
     }
 }
 
