@@ -311,7 +311,7 @@ __attribute__((always_inline)) inline bool traverse(const WideBvh::Line* mem, co
     bool found = false;
     while (sp > 0) {
         --sp;
-        if (stack_t[sp] > t_max) continue;
+        if (!kAny && stack_t[sp] > t_max) continue;  // any-hit: t_max never shrinks
         uint32_t cur = stack[sp], npk = stack_n[sp];
         bool leaf = true;
         while (!(cur & Node::kLeafBit)) {
@@ -357,7 +357,7 @@ __attribute__((always_inline)) inline bool traverse(const WideBvh::Line* mem, co
                 int s = idx[j];
                 stack[sp] = n.child[s];
                 stack_n[sp] = n.packets[s];
-                stack_t[sp] = dist[s];
+                if constexpr (!kAny) stack_t[sp] = dist[s];
                 ++sp;
             }
             cur = n.child[idx[0]];
