@@ -28,8 +28,15 @@
 
 namespace ptcr::wide_detail {
 
+// The far slab distance grows by this factor (pbrt-v4's robust box test): rounding error never
+// culls a box the ray touches.
+inline constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);
+
 struct RayPre {
     float o[3], inv[3];
+    // inv * kFarScale: the far slab's rounding margin folded into the reciprocal. As many
+    // roundings as (x - o) * inv * kFarScale (four), so the same bound on the far distance.
+    float inv_far[3];
     uint32_t near_off[3], far_off[3];  // byte offsets of the near and far slab arrays in a node
     // Watertight triangle test (renderer/triangle.cpp), axes permuted so that kz is dominant.
     int kx, ky, kz;
@@ -46,6 +53,7 @@ RayPre precompute(const Ray& ray) {
     for (int a = 0; a < 3; ++a) {
         p.o[a] = ray.o[a];
         p.inv[a] = inv_d[a];
+        p.inv_far[a] = inv_d[a] * kFarScale;
         const uint32_t lo = uint32_t(offsetof(WideNodeT<W>, lo)) + uint32_t(a * W * 4);
         const uint32_t hi = uint32_t(offsetof(WideNodeT<W>, hi)) + uint32_t(a * W * 4);
         const bool neg = inv_d[a] < 0.0f;  // the near slab is hi
@@ -68,7 +76,6 @@ inline const float* slab(const WideNodeT<W>& n, uint32_t off) {
     return reinterpret_cast<const float*>(reinterpret_cast<const char*>(&n) + off);
 }
 
-inline constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);
 
 // Lanes of a packet that are candidate triangles for this ray (not degenerate, not skipped).
 inline unsigned tri_lanes(const TriPacket& pk, const Ray& ray) {
@@ -94,7 +101,7 @@ struct ScalarKernel {
             float t0 = 0.0f, t1 = t_max;
             for (int a = 0; a < 3; ++a) {
                 float tn = (slab(n, r.near_off[a])[s] - r.o[a]) * r.inv[a];
-                float tf = ((slab(n, r.far_off[a])[s] - r.o[a]) * r.inv[a]) * kFarScale;
+                float tf = (slab(n, r.far_off[a])[s] - r.o[a]) * r.inv_far[a];
                 t0 = tn > t0 ? tn : t0;
                 t1 = tf < t1 ? tf : t1;
             }
@@ -119,11 +126,10 @@ struct SseKernel {
     static constexpr int W = 4;
     static unsigned boxes(const WideNode& n, const RayPre& r, float t_max, float dist[4]) {
         __m128 t0 = _mm_setzero_ps(), t1 = _mm_set1_ps(t_max);
-        const __m128 far_scale = _mm_set1_ps(kFarScale);
         for (int a = 0; a < 3; ++a) {
             __m128 o = _mm_set1_ps(r.o[a]), inv = _mm_set1_ps(r.inv[a]);
             __m128 tn = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(slab(n, r.near_off[a])), o), inv);
-            __m128 tf = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(slab(n, r.far_off[a])), o), inv), far_scale);
+            __m128 tf = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(slab(n, r.far_off[a])), o), _mm_set1_ps(r.inv_far[a]));
             t0 = _mm_max_ps(tn, t0);  // tn > t0 ? tn : t0 (a NaN keeps t0)
             t1 = _mm_min_ps(tf, t1);
         }
@@ -225,12 +231,11 @@ struct Avx2Kernel {
     __attribute__((target("avx2"))) static unsigned boxes(const WideNode8& n, const RayPre& r, float t_max,
                                                           float dist[8]) {
         __m256 t0 = _mm256_setzero_ps(), t1 = _mm256_set1_ps(t_max);
-        const __m256 far_scale = _mm256_set1_ps(kFarScale);
         for (int a = 0; a < 3; ++a) {
             __m256 o = _mm256_set1_ps(r.o[a]), inv = _mm256_set1_ps(r.inv[a]);
             __m256 tn = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(slab(n, r.near_off[a])), o), inv);
-            __m256 tf = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(slab(n, r.far_off[a])), o), inv),
-                                      far_scale);
+            __m256 tf = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(slab(n, r.far_off[a])), o),
+                                      _mm256_set1_ps(r.inv_far[a]));
             t0 = _mm256_max_ps(tn, t0);  // as SSE: a NaN keeps t0
             t1 = _mm256_min_ps(tf, t1);
         }
