@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <thread>
 
 #include "renderer/wide_bvh_kernels.h"
@@ -29,6 +30,7 @@ namespace {
 using namespace wide_detail;
 
 constexpr uint32_t kPacketPrims = 4;  // subtrees of at most this many primitives become one packet
+constexpr uint32_t kParallelMinPrims = 16384;  // smaller subtrees are collapsed on the calling thread
 
 struct Range {
     uint32_t first, count;
@@ -181,7 +183,7 @@ struct Collapser {
     // sequential collapse would put them (their sizes are counted first), so the array is the
     // same for any thread count; groups of them are filled on their own threads.
     uint32_t collapse_parallel(uint32_t i, uint32_t* leaf_packets, int threads) {
-        if (threads <= 1) return collapse(i, leaf_packets);
+        if (threads <= 1 || ranges[i].count < kParallelMinPrims) return collapse(i, leaf_packets);
         uint32_t kids[W];
         const int nk = select(i, kids);
         // This node and its leaves, as collapse() writes them, but no inner subtree yet.
@@ -206,42 +208,50 @@ struct Collapser {
             lines[k] = count(kids[k]);
             total += lines[k];
         }
-        // Two groups of about equal size, in slot order.
-        size_t half = 0;
-        int split = nk;
-        for (int k = 0; k < nk; ++k) {
-            if (is_leaf(kids[k])) continue;
-            if (half > 0 && 2 * (half + lines[k]) > total + lines[k]) { split = k; break; }
-            half += lines[k];
-        }
-        auto run_group = [&](int from, int to, int group_threads) {
-            int inner = 0;
-            for (int k = from; k < to; ++k) inner += is_leaf(kids[k]) ? 0 : 1;
+        fill_group(kids, 0, nk, offset, lines, n, threads);
+        cursor += uint32_t(total);
+        node_at(at) = n;
+        return at;
+    }
+
+    // Fills the inner children in slots [from, to) of node `n` (subtree k at offset[k], lines[k]
+    // long) with `threads` threads: a lone child gets them all (and splits its own children
+    // again); several are split into two groups of about equal size, in slot order.
+    void fill_group(const uint32_t* kids, int from, int to, const uint32_t* offset, const size_t* lines, Node& n,
+                    int threads) {
+        int inner = 0;
+        size_t total = 0;
+        for (int k = from; k < to; ++k)
+            if (!is_leaf(kids[k])) { ++inner; total += lines[k]; }
+        if (inner == 0) return;
+        if (inner == 1 || threads <= 1) {
             for (int k = from; k < to; ++k) {
                 if (is_leaf(kids[k])) continue;
                 Collapser sub = *this;
                 sub.cursor = offset[k];
-                n.child[k] = inner == 1 ? sub.collapse_parallel(kids[k], &n.packets[k], group_threads)
-                                        : sub.collapse(kids[k], &n.packets[k]);
+                n.child[k] = sub.collapse_parallel(kids[k], &n.packets[k], inner == 1 ? threads : 1);
             }
-        };
-        const int t_second = threads / 2, t_first = threads - t_second;
-        if (split < nk) {
-            std::thread worker([&] { run_group(split, nk, t_second); });
-            run_group(0, split, t_first);
-            worker.join();
-        } else {
-            run_group(0, nk, threads);  // one inner child: it gets all the threads
+            return;
         }
-        cursor += uint32_t(total);
-        node_at(at) = n;
-        return at;
+        size_t half = 0;
+        int split = to;
+        for (int k = from; k < to; ++k) {
+            if (is_leaf(kids[k])) continue;
+            if (half > 0 && 2 * (half + lines[k]) > total + lines[k]) { split = k; break; }
+            half += lines[k];
+        }
+        const int t_second = threads / 2, t_first = threads - t_second;
+        std::thread worker([&] { fill_group(kids, split, to, offset, lines, n, t_second); });
+        fill_group(kids, from, split, offset, lines, n, t_first);
+        worker.join();
     }
 
     // Sizes `out` exactly (a counting pass) and fills it in place.
     template <class Vec>
     void run(Vec& out, int threads) {
         const size_t lines = is_leaf(0) ? kNodeLines + kPacketLines * ((ranges[0].count + 3) / 4) : count(0);
+        // Line indices are 31 bits (the top bit marks a leaf): 128 GiB of tree.
+        if (lines >= size_t(Node::kLeafBit)) throw std::length_error("WideBvh: tree larger than 2^31 cache lines");
         out.resize(lines);  // left uninitialized: every line is written below
         mem = out.data();
         cursor = 0;

@@ -430,15 +430,17 @@ TEST_CASE("WideBvh: the one-call build equals collapsing a kept binary tree", "[
 }
 
 TEST_CASE("WideBvh: the collapse on several threads writes the same bytes as on one", "[bvh][wide]") {
+    // Large enough that subtrees under the root split again (the collapse forks from 16384
+    // primitives) and that the tree is on huge pages (over 2 MiB).
     test::Rng rng(35);
-    Soup s = random_soup(rng, 20000, 30);
+    Soup s = random_soup(rng, 300000, 30);
     Bvh bin;
     bin.build(s.bounds);
     for (WideWidth width : {WideWidth::Four, WideWidth::Eight}) {
         WideBvh one;
         one.build(bin, s.verts.data(), s.ntri, width, 1);
-        REQUIRE(one.storage_lines() > 0);
-        for (int threads : {2, 3, 4, 7}) {
+        REQUIRE(one.storage_lines() * sizeof(WideBvh::Line) > (size_t(2) << 20));
+        for (int threads : {2, 3, 4, 7, 16, 33}) {  // 16 and 33: single children with threads to spare fork again
             INFO("width " << one.width() << ", threads " << threads);
             WideBvh many;
             many.build(bin, s.verts.data(), s.ntri, width, threads);

@@ -322,7 +322,8 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     t0 = Clock::now();
     c0 = process_cpu_seconds();
     const WideWidth width = opt.wide_width == 4 ? WideWidth::Four : opt.wide_width == 8 ? WideWidth::Eight : WideWidth::Auto;
-    wide.build(bin, flat.tris.empty() ? nullptr : &flat.tris[0].p0, static_cast<uint32_t>(flat.tris.size()), width);
+    wide.build(bin, flat.tris.empty() ? nullptr : &flat.tris[0].p0, static_cast<uint32_t>(flat.tris.size()), width,
+               threads);
     double wide_ms = bin_ms + seconds_since(t0) * 1e3, wide_cpu_ms = bin_cpu_ms + (process_cpu_seconds() - c0) * 1e3;
 
     std::unique_ptr<EmbreeScene> embree;
