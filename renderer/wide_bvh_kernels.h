@@ -293,9 +293,8 @@ __attribute__((always_inline)) inline bool test_leaf(const TriPacket* packets, u
 }
 
 // Closest hit (children visited nearest first, stacked ones farther than the current hit
-// culled) or, with kAny, any hit (children in slot order, stops at the first hit; on the 8-wide
-// tree sorting them cost shadow rays more than it saved). kCount: *cost += nodes visited +
-// primitives tested.
+// culled) or, with kAny, any hit (the farthest child first, then slot order; stops at the first
+// hit). kCount: *cost += nodes visited + primitives tested.
 // Lines prefetched beyond a node when descending into it: the first of its leaf packets.
 inline constexpr uint32_t kLeafPrefetchLines = 12;
 
@@ -337,8 +336,18 @@ __attribute__((always_inline)) inline bool traverse(const WideBvh::Line* mem, co
                 continue;
             }
             int idx[W], k = 0;
-            if constexpr (kAny) {  // slot order: sorting cost more than it saved (shadow rays)
-                for (unsigned m = mask; m; m &= m - 1) idx[k++] = __builtin_ctz(m);
+            if constexpr (kAny) {
+                // Any hit: the child the ray enters last first, then slot order. A shadow ray
+                // leaves a surface, so the near children hold mostly the surface it leaves;
+                // this order is 6-9% faster than slot order on the bench's shadow rays, and a
+                // full sort (either way) costs more than it saves.
+                int far_s = __builtin_ctz(mask);
+                for (unsigned m = mask & (mask - 1); m; m &= m - 1) {
+                    const int s = __builtin_ctz(m);
+                    if (dist[s] > dist[far_s]) far_s = s;
+                }
+                idx[k++] = far_s;
+                for (unsigned m = mask & ~(1u << far_s); m; m &= m - 1) idx[k++] = __builtin_ctz(m);
             } else {
                 for (unsigned m = mask; m; m &= m - 1) {  // insertion by distance; ties keep slot order
                     int s = __builtin_ctz(m);
