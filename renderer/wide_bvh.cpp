@@ -138,15 +138,15 @@ struct Collapser {
         return lines;
     }
 
-    // Writes the wide node made from the binary inner node `i` at the cursor, then the packets
-    // of its leaf children, then its inner children's subtrees. Returns the node's line and, in
-    // *leaf_packets, how many packets follow it.
-    uint32_t collapse(uint32_t i, uint32_t* leaf_packets) {
-        uint32_t kids[W];
-        int nk = select(i, kids);
+    // The start of the wide node made from the binary inner node `i`, at the cursor: its child
+    // slots (boxes; leaves with their packets, written right after the node) in `n`, its
+    // children in `kids`. Returns the node's line; the caller fills the inner children and
+    // stores `n` there.
+    uint32_t begin_node(uint32_t i, uint32_t kids[W], int& nk, Node& n, uint32_t* leaf_packets) {
+        nk = select(i, kids);
         const uint32_t at = cursor;
         cursor += kNodeLines;
-        Node n = empty_node();
+        n = empty_node();
         // The leaf children's triangles lie anywhere in the vertex array: request them all
         // before gathering them into packets, so that their cache misses overlap.
         const auto& order = bin.prim_order();
@@ -173,6 +173,17 @@ struct Collapser {
             }
         }
         *leaf_packets = (cursor - at - kNodeLines) / kPacketLines;
+        return at;
+    }
+
+    // Writes the wide node made from the binary inner node `i` at the cursor, then the packets
+    // of its leaf children, then its inner children's subtrees. Returns the node's line and, in
+    // *leaf_packets, how many packets follow it.
+    uint32_t collapse(uint32_t i, uint32_t* leaf_packets) {
+        uint32_t kids[W];
+        int nk = 0;
+        Node n;
+        const uint32_t at = begin_node(i, kids, nk, n, leaf_packets);
         for (int k = 0; k < nk; ++k)
             if (!is_leaf(kids[k])) n.child[k] = collapse(kids[k], &n.packets[k]);
         node_at(at) = n;
@@ -185,21 +196,9 @@ struct Collapser {
     uint32_t collapse_parallel(uint32_t i, uint32_t* leaf_packets, int threads) {
         if (threads <= 1 || ranges[i].count < kParallelMinPrims) return collapse(i, leaf_packets);
         uint32_t kids[W];
-        const int nk = select(i, kids);
-        // This node and its leaves, as collapse() writes them, but no inner subtree yet.
-        const uint32_t at = cursor;
-        cursor += kNodeLines;
-        Node n = empty_node();
-        for (int k = 0; k < nk; ++k) {
-            const BvhNode& b = bin.nodes()[kids[k]];
-            for (int a = 0; a < 3; ++a) { n.lo[a][k] = b.lo[a]; n.hi[a][k] = b.hi[a]; }
-            if (is_leaf(kids[k])) {
-                const uint32_t first = make_packets(ranges[kids[k]]);
-                n.child[k] = Node::kLeafBit | first;
-                n.packets[k] = (cursor - first) / kPacketLines;
-            }
-        }
-        *leaf_packets = (cursor - at - kNodeLines) / kPacketLines;
+        int nk = 0;
+        Node n;
+        const uint32_t at = begin_node(i, kids, nk, n, leaf_packets);
         uint32_t offset[W];
         size_t lines[W], total = 0;
         for (int k = 0; k < nk; ++k) {
