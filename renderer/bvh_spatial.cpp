@@ -34,6 +34,27 @@ Aabb widen(Aabb b) {
 
 Aabb intersect(const Aabb& a, const Aabb& b) { return {glm::max(a.lo, b.lo), glm::min(a.hi, b.hi)}; }
 
+// The SAH sweep over the bins of one axis: for each plane between bins b and b + 1 with
+// references on both sides, fn(b, left box, left count, right box, right count). The counts go
+// by left_cnt[b] on the left and right_cnt[b] on the right: the same array for an object split,
+// entries and exits for a spatial split (a reference that straddles a plane is on both sides).
+template <class Fn>
+void sweep_bins(const Aabb* bins, const size_t* left_cnt, const size_t* right_cnt, Fn&& fn) {
+    Aabb right[kBins];
+    size_t rn[kBins];
+    Aabb acc;
+    size_t c = 0;
+    for (int b = kBins - 1; b > 0; --b) { acc.grow(bins[b]); c += right_cnt[b]; right[b] = acc; rn[b] = c; }
+    acc = Aabb{};
+    c = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+        acc.grow(bins[b]);
+        c += left_cnt[b];
+        if (c == 0 || rn[b + 1] == 0) continue;
+        fn(b, acc, c, right[b + 1], rn[b + 1]);
+    }
+}
+
 struct SpatialBuilder {
     const BvhBuildOptions& opt;
     std::vector<BvhNode>& nodes;
@@ -114,20 +135,10 @@ struct SpatialBuilder {
                 bins[b].grow(r.box);
                 ++cnt[b];
             }
-            Aabb right[kBins];
-            size_t rn[kBins];
-            Aabb acc;
-            size_t c = 0;
-            for (int b = kBins - 1; b > 0; --b) { acc.grow(bins[b]); c += cnt[b]; right[b] = acc; rn[b] = c; }
-            acc = Aabb{};
-            c = 0;
-            for (int b = 0; b < kBins - 1; ++b) {
-                acc.grow(bins[b]);
-                c += cnt[b];
-                if (c == 0 || rn[b + 1] == 0) continue;
-                float cost = acc.area() * blocks(c) + right[b + 1].area() * blocks(rn[b + 1]);
-                if (cost < obj_cost) { obj_cost = cost; obj_axis = axis; obj_bin = b; obj_l = acc; obj_r = right[b + 1]; }
-            }
+            sweep_bins(bins, cnt, cnt, [&](int b, const Aabb& l, size_t nl, const Aabb& r, size_t nr) {
+                float cost = l.area() * blocks(nl) + r.area() * blocks(nr);
+                if (cost < obj_cost) { obj_cost = cost; obj_axis = axis; obj_bin = b; obj_l = l; obj_r = r; }
+            });
         }
         best_cost = obj_cost;
 
@@ -152,20 +163,10 @@ struct SpatialBuilder {
                         bins[b].grow(b0 == b1 ? r.box : clip(r, axis, lo, hi));
                     }
                 }
-                Aabb right[kBins];
-                size_t rn[kBins];
-                Aabb acc;
-                size_t c = 0;
-                for (int b = kBins - 1; b > 0; --b) { acc.grow(bins[b]); c += exit[b]; right[b] = acc; rn[b] = c; }
-                acc = Aabb{};
-                c = 0;
-                for (int b = 0; b < kBins - 1; ++b) {
-                    acc.grow(bins[b]);
-                    c += enter[b];
-                    if (c == 0 || rn[b + 1] == 0) continue;
-                    float cost = acc.area() * blocks(c) + right[b + 1].area() * blocks(rn[b + 1]);
+                sweep_bins(bins, enter, exit, [&](int b, const Aabb& l, size_t nl, const Aabb& r, size_t nr) {
+                    float cost = l.area() * blocks(nl) + r.area() * blocks(nr);
                     if (cost < best_cost) { best_cost = cost; sp_axis = axis; sp_bin = b; sp_lo = box.lo[axis]; sp_w = w; }
-                }
+                });
             }
         }
 
