@@ -6,6 +6,7 @@ add_library(ptcr_view_core STATIC
   denoise_worker.cpp
   camera_controller.cpp
   selection_mask.cpp
+  thread_priority.cpp
 )
 target_link_libraries(ptcr_view_core PUBLIC ptcr_renderer PRIVATE ptcr_warnings)
 

@@ -2,11 +2,8 @@
 
 #include <chrono>
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include "renderer/camera.h"
+#include "ui/thread_priority.h"
 
 namespace ptcr::ui {
 
@@ -71,8 +68,7 @@ bool DenoiseWorker::busy() const {
 }
 
 void DenoiseWorker::loop() {
-    if (worker_nice_ > 0)
-        static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_));
+    lower_this_thread_priority(worker_nice_);
     for (;;) {
         DenoiseJob job;
         {

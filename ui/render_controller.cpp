@@ -4,13 +4,10 @@
 #include <chrono>
 #include <cmath>
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include "renderer/camera.h"
 #include "renderer/error_metrics.h"
 #include "renderer/render_session.h"
+#include "ui/thread_priority.h"
 
 namespace ptcr::ui {
 
@@ -175,13 +172,11 @@ bool RenderController::idle() const {
     return idle_;
 }
 
-
 // The worker's loop: compare the latest request with what is running and act on the difference.
 void RenderController::worker_loop() {
     // Baking and rendering (the session threads and their OpenMP team inherit this) run at a
     // lower priority than the UI thread, so the window stays responsive on a busy machine.
-    if (worker_nice_ > 0)
-        static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_));
+    lower_this_thread_priority(worker_nice_);
     DenoiseWorker denoiser(worker_nice_);
     std::unique_ptr<RenderSession> session;
     int stage = -1;  // index into `divisors`; the last is the full resolution

@@ -1,14 +1,11 @@
 #include "ui/selection_mask.h"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 
 #include "renderer/camera.h"
+#include "ui/thread_priority.h"
 
 namespace ptcr::ui {
 
@@ -121,7 +118,7 @@ bool SelectionMask::busy() const {
 }
 
 void SelectionMask::worker_loop() {
-    if (nice_ > 0) static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice_));
+    lower_this_thread_priority(nice_);
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
         wake_.wait(lock, [&] { return quit_ || done_serial_ != request_.serial; });
