@@ -18,31 +18,37 @@ using namespace ptcr;
 
 namespace {
 
-// Random triangles of mixed sizes, some degenerate (repeated or collinear vertices), an
-// axis-aligned grid whose edges axis-aligned rays graze, and spheres under random transforms.
-SceneDesc random_scene(test::Rng& rng, int ntri, int nspheres) {
-    SceneDesc s;
-    MeshDesc m;
-    auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
-        for (const Vec3& p : {a, b, c}) {
-            m.indices.push_back(static_cast<uint32_t>(m.positions.size()));
-            m.positions.push_back(p);
-        }
-    };
+// Random triangles of mixed sizes, some degenerate (repeated or collinear vertices), then a
+// grid of unit squares in z = 0.5 whose shared, axis-aligned edges axis-aligned rays graze:
+// add(a, b, c) for each.
+template <class Add>
+void random_triangles(test::Rng& rng, int ntri, Add&& add) {
     for (int i = 0; i < ntri; ++i) {
         Vec3 c = rng.in_box(-5, 5);
         float size = i % 3 == 0 ? 0.05f : (i % 3 == 1 ? 0.5f : 2.0f);
         Vec3 a = c + size * rng.in_box(-1, 1), b = c + size * rng.in_box(-1, 1), d = c + size * rng.in_box(-1, 1);
-        if (i % 17 == 0) b = a;                      // degenerate: repeated vertex
-        if (i % 19 == 0) d = a + 2.0f * (b - a);     // degenerate: collinear
+        if (i % 17 == 0) b = a;                   // degenerate: repeated vertex
+        if (i % 19 == 0) d = a + 2.0f * (b - a);  // degenerate: collinear
         add(a, b, d);
     }
-    for (int y = -3; y < 3; ++y)  // a grid of unit squares in the plane z = 0.5
+    for (int y = -3; y < 3; ++y)
         for (int x = -3; x < 3; ++x) {
             Vec3 p(float(x), float(y), 0.5f);
             add(p, p + Vec3(1, 0, 0), p + Vec3(1, 1, 0));
             add(p, p + Vec3(1, 1, 0), p + Vec3(0, 1, 0));
         }
+}
+
+// random_triangles as one mesh, and spheres under random transforms.
+SceneDesc random_scene(test::Rng& rng, int ntri, int nspheres) {
+    SceneDesc s;
+    MeshDesc m;
+    random_triangles(rng, ntri, [&](Vec3 a, Vec3 b, Vec3 c) {
+        for (const Vec3& p : {a, b, c}) {
+            m.indices.push_back(static_cast<uint32_t>(m.positions.size()));
+            m.positions.push_back(p);
+        }
+    });
     ObjectDesc o;
     o.mesh = s.add_mesh(m);
     s.add_object(o);
@@ -222,21 +228,7 @@ struct Soup {
 
 Soup random_soup(test::Rng& rng, int ntri, int nspheres) {
     Soup s;
-    auto add = [&](Vec3 a, Vec3 b, Vec3 c) { s.verts.insert(s.verts.end(), {a, b, c}); };
-    for (int i = 0; i < ntri; ++i) {
-        Vec3 c = rng.in_box(-5, 5);
-        float size = i % 3 == 0 ? 0.05f : (i % 3 == 1 ? 0.5f : 2.0f);
-        Vec3 a = c + size * rng.in_box(-1, 1), b = c + size * rng.in_box(-1, 1), d = c + size * rng.in_box(-1, 1);
-        if (i % 17 == 0) b = a;                   // degenerate: repeated vertex
-        if (i % 19 == 0) d = a + 2.0f * (b - a);  // degenerate: collinear
-        add(a, b, d);
-    }
-    for (int y = -3; y < 3; ++y)  // a grid of unit squares in z = 0.5: shared, axis-aligned edges
-        for (int x = -3; x < 3; ++x) {
-            Vec3 p(float(x), float(y), 0.5f);
-            add(p, p + Vec3(1, 0, 0), p + Vec3(1, 1, 0));
-            add(p, p + Vec3(1, 1, 0), p + Vec3(0, 1, 0));
-        }
+    random_triangles(rng, ntri, [&](Vec3 a, Vec3 b, Vec3 c) { s.verts.insert(s.verts.end(), {a, b, c}); });
     s.ntri = static_cast<uint32_t>(s.verts.size() / 3);
     for (uint32_t t = 0; t < s.ntri; ++t) {
         Aabb b;
