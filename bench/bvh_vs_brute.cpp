@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "engine/mesh_shapes.h"
-#include "renderer/render_scene.h"
-#include "renderer/sampler.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/sampling/sampler.h"
 
 using namespace ptcr;
 

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "engine/image.h"
-#include "renderer/image_io.h"
-#include "renderer/tonemap.h"
+#include "renderer/image/image_io.h"
+#include "renderer/image/tonemap.h"
 
 using namespace ptcr;
 

@@ -14,7 +14,7 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/scene_loader.h"
-#include "renderer/render_session.h"
+#include "renderer/session/render_session.h"
 
 using namespace ptcr;
 

@@ -15,8 +15,8 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/scene_loader.h"
-#include "renderer/image_io.h"
-#include "renderer/render_session.h"
+#include "renderer/image/image_io.h"
+#include "renderer/session/render_session.h"
 
 using namespace ptcr;
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/builtin_scenes.h"
-#include "renderer/render_session.h"
+#include "renderer/session/render_session.h"
 
 using namespace ptcr;
 using clock_type = std::chrono::steady_clock;

@@ -10,7 +10,7 @@
 
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
-#include "renderer/render_scene.h"
+#include "renderer/scene/render_scene.h"
 
 namespace ptcr::fuzz {
 

@@ -1,40 +1,50 @@
+# One folder per concept (docs/architecture.md).
 add_library(ptcr_renderer STATIC
-  adaptive.cpp
-  aov.cpp
-  bsdf_tables.cpp
-  bvh.cpp
-  bvh_spatial.cpp
-  camera.cpp
-  denoise.cpp
-  distribution2d.cpp
-  environment.cpp
-  error_metrics.cpp
-  film.cpp
-  image_io.cpp
-  integrator.cpp
-  light_tree.cpp
-  lights.cpp
-  lobes.cpp
-  material_eval.cpp
-  medium.cpp
-  pbr_bsdf.cpp
-  punctual.cpp
-  phase.cpp
-  mesh_geometry.cpp
-  render_scene.cpp
-  render_session.cpp
-  sampling.cpp
-  scene_lighting.cpp
-  sky.cpp
-  sphere.cpp
-  sun.cpp
-  texture.cpp
-  tonemap.cpp
-  triangle.cpp
-  wide_bvh.cpp
+  # geometry/
+  geometry/bvh.cpp
+  geometry/bvh_spatial.cpp
+  geometry/mesh_geometry.cpp
+  geometry/sphere.cpp
+  geometry/triangle.cpp
+  geometry/wide_bvh.cpp
+  # materials/
+  materials/bsdf_tables.cpp
+  materials/lobes.cpp
+  materials/material_eval.cpp
+  materials/pbr_bsdf.cpp
+  materials/texture.cpp
+  # lights/
+  lights/environment.cpp
+  lights/light_tree.cpp
+  lights/lights.cpp
+  lights/punctual.cpp
+  lights/scene_lighting.cpp
+  lights/sky.cpp
+  lights/sun.cpp
+  # media/
+  media/medium.cpp
+  media/phase.cpp
+  # sampling/
+  sampling/distribution2d.cpp
+  sampling/sampling.cpp
+  # integrator/
+  integrator/aov.cpp
+  integrator/camera.cpp
+  integrator/integrator.cpp
+  # scene/
+  scene/render_scene.cpp
+  # session/
+  session/adaptive.cpp
+  session/denoise.cpp
+  session/error_metrics.cpp
+  session/film.cpp
+  session/render_session.cpp
+  # image/
+  image/image_io.cpp
+  image/tonemap.cpp
 )
 # The SIMD triangle test reproduces the scalar one bit for bit: no fused multiply-adds in either.
-set_source_files_properties(triangle.cpp wide_bvh.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(geometry/triangle.cpp geometry/wide_bvh.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(ptcr_renderer
   PUBLIC ptcr_engine OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr)

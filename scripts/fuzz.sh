@@ -20,7 +20,7 @@ targets=("$@")
 jobs="${JOBS:-1}"
 
 # --- packages: clang >= 16 (clang 14, Debian 12's default, rejects C++20 lambda captures of
-# structured bindings in renderer/render_scene.cpp), its compiler-rt (libFuzzer + sanitizer
+# structured bindings in renderer/scene/render_scene.cpp), its compiler-rt (libFuzzer + sanitizer
 # runtimes) and OpenMP runtime. Override the version with CLANG_VERSION=NN.
 ver="${CLANG_VERSION:-}"
 if [ -z "$ver" ]; then

@@ -1,6 +1,6 @@
 #version 330 core
 // Display transform of the linear float film: exposure (EV), tone mapping, sRGB encoding and
-// dither. Must match renderer/tonemap.cpp and to_srgb8 in renderer/image_io.cpp (the viewer's
+// dither. Must match renderer/image/tonemap.cpp and to_srgb8 in renderer/image/image_io.cpp (the viewer's
 // GL test renders a ramp through both and compares).
 in vec2 v_uv;
 out vec4 frag_color;

@@ -1,42 +1,50 @@
 include(Catch)
+# Test sources mirror the source folders (tests/renderer/geometry/ tests renderer/geometry/);
+# the shared helpers (test_util.h, chi2.h, render_util.h) sit here at the top.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 
 # Fast suite: runs in the default `ctest` (and CI). Tag slow cases [slow] and put them in
 # ptcr_slow_tests, which carries the ctest label "slow" (excluded by scripts/test.sh).
 add_executable(ptcr_tests
   main.cpp
-  test_bvh.cpp
-  test_wide_bvh.cpp
-  test_instances.cpp
-  test_geometry.cpp
-  test_sampling.cpp
-  test_sobol.cpp
-  test_aov.cpp
-  test_film.cpp
-  test_render.cpp
-  test_image_io.cpp
-  test_scene.cpp
-  test_bsdf.cpp
-  test_media.cpp
+  renderer/geometry/test_bvh.cpp
+  renderer/geometry/test_wide_bvh.cpp
+  renderer/geometry/test_instances.cpp
+  renderer/geometry/test_geometry.cpp
+  renderer/sampling/test_sampling.cpp
+  renderer/sampling/test_sobol.cpp
+  renderer/integrator/test_aov.cpp
+  renderer/session/test_film.cpp
+  renderer/session/test_render.cpp
+  renderer/image/test_image_io.cpp
+  engine/test_scene.cpp
+  renderer/materials/test_bsdf.cpp
+  renderer/media/test_media.cpp
 )
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
 
 # Module suites kept in their own executables so each builds and runs on its own.
-foreach(suite texture gltf obj scn native)
-  add_executable(ptcr_${suite}_tests main.cpp test_${suite}.cpp)
+foreach(suite materials/texture engine/loaders/gltf engine/loaders/obj engine/loaders/scn engine/loaders/native)
+  get_filename_component(folder ${suite} DIRECTORY)
+  get_filename_component(suite ${suite} NAME)
+  if(NOT folder MATCHES "^engine")
+    set(folder renderer/${folder})
+  endif()
+  add_executable(ptcr_${suite}_tests main.cpp ${folder}/test_${suite}.cpp)
   target_link_libraries(ptcr_${suite}_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
   target_compile_definitions(ptcr_${suite}_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   catch_discover_tests(ptcr_${suite}_tests PROPERTIES LABELS "unit")
 endforeach()
 
 # Lights, environment maps and the sky (docs/lights.md).
-add_executable(ptcr_lights_tests main.cpp test_lights_sampling.cpp test_lights_render.cpp test_lights_scene.cpp test_light_tree.cpp)
+add_executable(ptcr_lights_tests main.cpp renderer/lights/test_lights_sampling.cpp renderer/lights/test_lights_render.cpp renderer/lights/test_lights_scene.cpp renderer/lights/test_light_tree.cpp)
 target_link_libraries(ptcr_lights_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
 target_compile_definitions(ptcr_lights_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ptcr_lights_tests PROPERTIES LABELS "unit")
 
 # Accuracy against time: light strategies, noise estimate, denoiser, adaptive sampling.
-add_executable(ptcr_accuracy_tests main.cpp test_accuracy.cpp)
+add_executable(ptcr_accuracy_tests main.cpp renderer/session/test_accuracy.cpp)
 target_link_libraries(ptcr_accuracy_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_accuracy_tests PROPERTIES LABELS "unit")
 
@@ -99,11 +107,11 @@ target_link_libraries(ptcr_slow_tests PRIVATE ptcr_renderer Catch2::Catch2 ptcr_
 catch_discover_tests(ptcr_slow_tests PROPERTIES LABELS "slow")
 
 # The viewer's editing model (engine/editor): GL-free, runs in the default suite.
-add_executable(ptcr_editor_tests main.cpp test_editor.cpp test_editor_io.cpp test_editor_manipulate.cpp)
+add_executable(ptcr_editor_tests main.cpp engine/editor/test_editor.cpp engine/editor/test_editor_io.cpp engine/editor/test_editor_manipulate.cpp)
 target_link_libraries(ptcr_editor_tests PRIVATE ptcr_editor ptcr_renderer Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_editor_tests PROPERTIES LABELS "unit")
 if(TARGET ptcr_panels)  # the scene panels on a headless ImGui context (no display needed)
-  add_executable(ptcr_editor_panel_tests main.cpp test_editor_panels.cpp)
+  add_executable(ptcr_editor_panel_tests main.cpp engine/editor/test_editor_panels.cpp)
   target_link_libraries(ptcr_editor_panel_tests PRIVATE ptcr_panels Catch2::Catch2 ptcr_warnings)
   catch_discover_tests(ptcr_editor_panel_tests PROPERTIES LABELS "unit")
 endif()

@@ -2,8 +2,8 @@
 // Rendering helpers shared by the tests that render whole images (include after Catch2).
 #include <memory>
 
-#include "renderer/render_scene.h"
-#include "renderer/render_session.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/session/render_session.h"
 
 namespace ptcr::test {
 

@@ -3,7 +3,7 @@
 #include <cstdint>
 
 #include "engine/math.h"
-#include "renderer/sampler.h"
+#include "renderer/sampling/sampler.h"
 
 namespace ptcr::test {
 

@@ -12,7 +12,7 @@
 
 #include "engine/editor/document.h"
 #include "engine/scene_loader.h"
-#include "renderer/image_io.h"
+#include "renderer/image/image_io.h"
 #include "ui/camera_controller.h"
 #include "ui/file_dialog.h"
 #include "ui/gl_display.h"

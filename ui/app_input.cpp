@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "engine/editor/manipulate.h"
-#include "renderer/camera.h"
+#include "renderer/integrator/camera.h"
 #include "ui/app.h"
 
 namespace ptcr::ui {

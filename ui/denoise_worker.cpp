@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "renderer/camera.h"
+#include "renderer/integrator/camera.h"
 #include "ui/thread_priority.h"
 
 namespace ptcr::ui {

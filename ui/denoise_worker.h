@@ -11,10 +11,10 @@
 #include <thread>
 
 #include "engine/scene_desc.h"
-#include "renderer/aov.h"
-#include "renderer/denoise.h"
-#include "renderer/film.h"
-#include "renderer/render_scene.h"
+#include "renderer/integrator/aov.h"
+#include "renderer/session/denoise.h"
+#include "renderer/session/film.h"
+#include "renderer/scene/render_scene.h"
 
 namespace ptcr::ui {
 

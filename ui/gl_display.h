@@ -5,8 +5,8 @@
 // it from a mask texture (shaders/outline.frag).
 #include <cstdint>
 
-#include "renderer/film.h"
-#include "renderer/image_io.h"
+#include "renderer/session/film.h"
+#include "renderer/image/image_io.h"
 
 namespace ptcr::ui {
 

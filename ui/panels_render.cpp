@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "renderer/error_metrics.h"
+#include "renderer/session/error_metrics.h"
 #include "ui/app.h"
 
 namespace ptcr::ui {

@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "renderer/camera.h"
-#include "renderer/error_metrics.h"
-#include "renderer/render_session.h"
+#include "renderer/integrator/camera.h"
+#include "renderer/session/error_metrics.h"
+#include "renderer/session/render_session.h"
 #include "ui/thread_priority.h"
 
 namespace ptcr::ui {
@@ -321,7 +321,7 @@ void RenderController::worker_loop() {
                 opt.use_bvh = req.settings.use_bvh;
                 auto t0 = Clock::now();
                 // The previous bake lends its unchanged parts: moving an object rebuilds
-                // only the top level (renderer/render_scene.h).
+                // only the top level (renderer/scene/render_scene.h).
                 auto baked = RenderScene::bake(*req.scene, opt, diag, scene.get());
                 scene = std::move(baked);
                 scene_version = req.scene_version;

@@ -24,9 +24,9 @@
 
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
-#include "renderer/film.h"
-#include "renderer/integrator.h"
-#include "renderer/render_scene.h"
+#include "renderer/session/film.h"
+#include "renderer/integrator/integrator.h"
+#include "renderer/scene/render_scene.h"
 #include "ui/denoise_worker.h"
 
 namespace ptcr::ui {
@@ -41,7 +41,7 @@ struct ViewRenderSettings {
     int threads = 0;              ///< 0 = all cores
     IntegratorSettings integrator;
     bool use_bvh = true;
-    bool adaptive = false;        ///< adaptive sampling (renderer/adaptive.h)
+    bool adaptive = false;        ///< adaptive sampling (renderer/session/adaptive.h)
     uint64_t seed = 0;
     int preview_divisor = 8;      ///< the first preview renders at 1/N resolution, then 1/(N/4)...
     uint64_t preview_spp = 2;     ///< samples per pixel of the first preview

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "renderer/film.h"
-#include "renderer/image_io.h"
+#include "renderer/session/film.h"
+#include "renderer/image/image_io.h"
 
 namespace ptcr::ui {
 

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdlib>
 
-#include "renderer/camera.h"
+#include "renderer/integrator/camera.h"
 #include "ui/thread_priority.h"
 
 namespace ptcr::ui {

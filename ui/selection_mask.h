@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "engine/scene_desc.h"
-#include "renderer/render_scene.h"
+#include "renderer/scene/render_scene.h"
 
 namespace ptcr::ui {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "renderer/render_scene.h"
+#include "renderer/scene/render_scene.h"
 
 namespace ptcr::cli {
 

@@ -16,11 +16,11 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "engine/builtin_scenes.h"
-#include "renderer/camera.h"
-#include "renderer/render_scene.h"
-#include "renderer/sampler.h"
-#include "renderer/sampling.h"
-#include "renderer/triangle.h"
+#include "renderer/integrator/camera.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/sampling/sampler.h"
+#include "renderer/sampling/sampling.h"
+#include "renderer/geometry/triangle.h"
 
 namespace ptcr::cli {
 

@@ -15,12 +15,12 @@
 #include "commands.h"
 #include "converge.h"
 #include "plot.h"
-#include "renderer/aov.h"
-#include "renderer/denoise.h"
-#include "renderer/error_metrics.h"
-#include "renderer/image_io.h"
-#include "renderer/render_scene.h"
-#include "renderer/render_session.h"
+#include "renderer/integrator/aov.h"
+#include "renderer/session/denoise.h"
+#include "renderer/session/error_metrics.h"
+#include "renderer/image/image_io.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/session/render_session.h"
 
 namespace ptcr::cli {
 

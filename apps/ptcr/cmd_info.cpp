@@ -5,7 +5,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "engine/builtin_scenes.h"
-#include "renderer/render_scene.h"
+#include "renderer/scene/render_scene.h"
 
 namespace ptcr::cli {
 

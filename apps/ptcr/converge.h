@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "renderer/error_metrics.h"
-#include "renderer/render_session.h"
+#include "renderer/session/error_metrics.h"
+#include "renderer/session/render_session.h"
 
 namespace ptcr::cli {
 

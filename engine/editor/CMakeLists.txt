@@ -1,5 +1,5 @@
 # The GL-free editing model of the interactive viewer: Document (undo/redo, selection, change
-# log, save) and manipulation geometry. ui/ links it; tests/test_editor.cpp covers it.
+# log, save) and manipulation geometry. ui/ links it; tests/engine/editor/test_editor.cpp covers it.
 add_library(ptcr_editor STATIC
   document.cpp
   manipulate.cpp

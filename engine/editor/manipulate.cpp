@@ -77,7 +77,7 @@ Aabb3d scene_world_bounds(const SceneDesc& scene, bool visible_only) {
 }
 
 ViewBasis view_basis(const CameraDesc& cam, double aspect) {
-    // Mirrors renderer/camera.cpp so that what the editor projects is what the renderer shows.
+    // Mirrors renderer/integrator/camera.cpp so that what the editor projects is what the renderer shows.
     ViewBasis v;
     Vec3d f = cam.target - cam.position;
     if (!(glm::length(f) > 0.0)) f = {0, 0, -1};

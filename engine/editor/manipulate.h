@@ -1,6 +1,6 @@
 #pragma once
 // Geometry for interactive editing: world bounds of objects, the camera's projection (the same
-// convention as renderer/camera.cpp), dragging in the view plane, framing, and new primitives
+// convention as renderer/integrator/camera.cpp), dragging in the view plane, framing, and new primitives
 // placed in front of the camera. GL-free.
 //
 // NDC convention: x in [-1, 1] from the left to the right edge of the image, y in [-1, 1] from
@@ -32,7 +32,7 @@ Aabb3d object_world_bounds(const SceneDesc& scene, int object);
 /// Union of the bounds of all (visible, when `visible_only`) objects.
 Aabb3d scene_world_bounds(const SceneDesc& scene, bool visible_only = true);
 
-/// The camera's orthonormal frame and projection, as renderer/camera.cpp builds it.
+/// The camera's orthonormal frame and projection, as renderer/integrator/camera.cpp builds it.
 struct ViewBasis {
     Vec3d origin{0.0}, right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};
     double tan_half_v = 0.414;  ///< perspective: tan(vfov / 2)

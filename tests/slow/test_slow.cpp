@@ -5,8 +5,8 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/mesh_shapes.h"
-#include "renderer/render_scene.h"
-#include "renderer/render_session.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/session/render_session.h"
 #include "../render_util.h"
 #include "../test_util.h"
 

@@ -1,0 +1,189 @@
+#include "renderer/materials/pbr_bsdf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "renderer/materials/bsdf_tables.h"
+
+namespace ptcr {
+
+namespace {
+float lum(const Vec3& c) { return std::max(0.0f, luminance(c)); }
+float max3(const Vec3& c) { return std::max(c.x, std::max(c.y, c.z)); }
+}  // namespace
+
+PbrBsdf::PbrBsdf(const PbrParams& p)
+    : p_(p),
+      metal_{GgxDistribution(p.roughness * p.roughness), p.base_color, p.edge_tint},
+      spec_{GgxDistribution(p.roughness * p.roughness), Vec3(0.0f), Vec3(0.0f)},
+      coat_{GgxDistribution(p.clearcoat_roughness * p.clearcoat_roughness), Vec3(0.04f), Vec3(1.0f)},
+      glass_{GgxDistribution(p.roughness * p.roughness), p.ior, glm::sqrt(p.base_color)},
+      thin_{GgxDistribution(p.roughness * p.roughness), p.ior, p.base_color},
+      sheen_{p.sheen_color, p.sheen_roughness} {
+    const BsdfTables& t = bsdf_tables();
+    const float r = p.roughness;
+    spec_f0_ = glm::min(Vec3(f0_from_ior(p.ior)) * p.specular_color, Vec3(1.0f)) * p.specular;
+    spec_f90_ = Vec3(p.specular);
+    spec_.f0 = spec_f0_;
+    spec_.f90 = spec_f90_;
+    spec_avg_ = t.ggx_avg_albedo(r, spec_f0_, spec_f90_);
+    e1_avg_ = t.ggx_avg_a(r) + t.ggx_avg_b(r);
+    // Kulla-Conty: Fresnel average of Schlick (f0 + (1 - f0) / 21) and the compensation colour.
+    Vec3 f_avg = p.base_color + (p.edge_tint - p.base_color) / 21.0f;
+    metal_fms_ = f_avg * f_avg * e1_avg_ / (Vec3(1.0f) - f_avg * (1.0f - e1_avg_));
+    metal_w_ = p.metallic;
+    dielectric_w_ = (1.0f - p.metallic) * (1.0f - p.transmission);
+    trans_w_ = (1.0f - p.metallic) * p.transmission;
+    const bool smooth = metal_.dist.effectively_smooth();
+    all_specular_ = smooth && p.sheen_color == Vec3(0.0f) &&
+                    (p.clearcoat == 0.0f || coat_.dist.effectively_smooth()) &&
+                    (dielectric_w_ == 0.0f || (max3(p.base_color) == 0.0f && spec_f0_ == Vec3(0.0f) && p.specular == 0.0f));
+    // A dielectric base always has its diffuse lobe unless the base colour is black.
+    if (dielectric_w_ > 0.0f && max3(p.base_color) > 0.0f) all_specular_ = false;
+}
+
+float PbrBsdf::sheen_scale(float mu) const {
+    if (p_.sheen_color == Vec3(0.0f)) return 1.0f;
+    return std::max(0.0f, 1.0f - max3(p_.sheen_color) * bsdf_tables().sheen_albedo(mu, p_.sheen_roughness));
+}
+
+float PbrBsdf::coat_scale(float mu) const {
+    if (!(p_.clearcoat > 0.0f)) return 1.0f;
+    const BsdfTables& t = bsdf_tables();
+    return std::max(0.0f, 1.0f - p_.clearcoat * lum(t.ggx_albedo(mu, p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f))));
+}
+
+Vec3 PbrBsdf::diffuse_scale(float mu_o, float mu_i) const {
+    const BsdfTables& t = bsdf_tables();
+    Vec3 eo = t.ggx_albedo(mu_o, p_.roughness, spec_f0_, spec_f90_);
+    Vec3 ei = t.ggx_albedo(mu_i, p_.roughness, spec_f0_, spec_f90_);
+    Vec3 denom = glm::max(Vec3(1.0f) - spec_avg_, Vec3(1e-4f));
+    return glm::clamp((Vec3(1.0f) - eo) * (Vec3(1.0f) - ei) / denom, Vec3(0.0f), Vec3(4.0f));
+}
+
+Vec3 PbrBsdf::metal_ms(float mu_o, float mu_i) const {
+    const BsdfTables& t = bsdf_tables();
+    if (e1_avg_ >= 0.9999f) return Vec3(0.0f);
+    float eo = t.ggx_a(mu_o, p_.roughness) + t.ggx_b(mu_o, p_.roughness);
+    float ei = t.ggx_a(mu_i, p_.roughness) + t.ggx_b(mu_i, p_.roughness);
+    float k = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) / (kPi * (1.0f - e1_avg_));
+    return metal_fms_ * k;
+}
+
+void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
+    const BsdfTables& t = bsdf_tables();
+    const float mu = std::fabs(wo.z);
+    const float r = p_.roughness;
+    float s_sh = 1.0f, e_sh = 0.0f;
+    if (p_.sheen_color != Vec3(0.0f)) {
+        e_sh = lum(p_.sheen_color) * t.sheen_albedo(mu, p_.sheen_roughness);
+        s_sh = 1.0f - max3(p_.sheen_color) * t.sheen_albedo(mu, p_.sheen_roughness);
+    }
+    float e_cc = 0.0f, s_cc = 1.0f;
+    if (p_.clearcoat > 0.0f) {
+        e_cc = p_.clearcoat * lum(t.ggx_albedo(mu, p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f)));
+        s_cc = 1.0f - e_cc;
+    }
+    const float sb = std::max(0.0f, s_sh) * std::max(0.0f, s_cc);
+    const float e1 = t.ggx_a(mu, r) + t.ggx_b(mu, r);
+    const Vec3 es = t.ggx_albedo(mu, r, spec_f0_, spec_f90_);
+    pr[kSheen] = e_sh;
+    pr[kCoat] = std::max(0.0f, s_sh) * e_cc;
+    pr[kMetal] = sb * metal_w_ * lum(t.ggx_albedo(mu, r, p_.base_color, p_.edge_tint));
+    pr[kMetalMs] = metal_.dist.effectively_smooth() ? 0.0f : sb * metal_w_ * lum(metal_fms_) * std::max(0.0f, 1.0f - e1);
+    pr[kSpec] = sb * dielectric_w_ * lum(es);
+    pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));
+    pr[kTrans] = sb * trans_w_;
+    float total = 0.0f;
+    for (int i = 0; i < kNumLobes; ++i) total += pr[i];
+    if (!(total > 0.0f)) {
+        for (int i = 0; i < kNumLobes; ++i) pr[i] = 0.0f;
+        return;
+    }
+    for (int i = 0; i < kNumLobes; ++i) pr[i] /= total;
+}
+
+Vec3 PbrBsdf::eval(const Vec3& wo, const Vec3& wi) const {
+    const float mo = std::fabs(wo.z), mi = std::fabs(wi.z);
+    const bool refl = wo.z * wi.z > 0;
+    Vec3 base(0.0f);
+    if (refl) {
+        if (metal_w_ > 0) base += metal_w_ * (metal_.eval(wo, wi) + metal_ms(mo, mi));
+        if (dielectric_w_ > 0)
+            base += dielectric_w_ * (spec_.eval(wo, wi) + p_.base_color * kInvPi * diffuse_scale(mo, mi));
+    }
+    if (trans_w_ > 0) base += trans_w_ * (p_.thin_walled ? thin_.eval(wo, wi) : glass_.eval(wo, wi));
+    Vec3 f = base;
+    if (p_.clearcoat > 0.0f || p_.sheen_color != Vec3(0.0f)) {
+        f *= layer_scale(mo) * layer_scale(mi);
+        if (refl && p_.clearcoat > 0.0f) f += sheen_scale(mo) * sheen_scale(mi) * p_.clearcoat * coat_.eval(wo, wi);
+        if (refl && p_.sheen_color != Vec3(0.0f)) f += sheen_.eval(wo, wi);
+    }
+    return f;
+}
+
+float PbrBsdf::pdf(const Vec3& wo, const Vec3& wi) const {
+    float pr[kNumLobes];
+    lobe_probs(wo, pr);
+    float p = 0.0f;
+    if (pr[kSheen] > 0) p += pr[kSheen] * SheenLobe::pdf(wo, wi);
+    if (pr[kCoat] > 0) p += pr[kCoat] * coat_.pdf(wo, wi);
+    if (pr[kMetal] > 0) p += pr[kMetal] * metal_.pdf(wo, wi);
+    if (pr[kMetalMs] > 0) p += pr[kMetalMs] * DiffuseLobe::pdf(wo, wi);
+    if (pr[kSpec] > 0) p += pr[kSpec] * spec_.pdf(wo, wi);
+    if (pr[kDiffuse] > 0) p += pr[kDiffuse] * DiffuseLobe::pdf(wo, wi);
+    if (pr[kTrans] > 0) p += pr[kTrans] * (p_.thin_walled ? thin_.pdf(wo, wi) : glass_.pdf(wo, wi));
+    return p;
+}
+
+std::optional<BsdfSample> PbrBsdf::sample(const Vec3& wo, Vec2 u, float uc) const {
+    if (wo.z == 0.0f) return std::nullopt;
+    float pr[kNumLobes];
+    lobe_probs(wo, pr);
+    // Choose a lobe; reuse the remainder of uc inside the chosen lobe.
+    int lobe = -1;
+    float acc = 0.0f, u_lobe = 0.0f;
+    for (int i = 0; i < kNumLobes; ++i) {
+        if (pr[i] <= 0.0f) continue;
+        if (uc < acc + pr[i] || lobe < 0) {
+            lobe = i;
+            u_lobe = std::clamp((uc - acc) / pr[i], 0.0f, 0.99999994f);
+            if (uc < acc + pr[i]) break;
+        }
+        acc += pr[i];
+    }
+    if (lobe < 0) return std::nullopt;
+    std::optional<BsdfSample> s;
+    switch (lobe) {
+        case kSheen:
+        case kMetalMs:
+        case kDiffuse: {
+            Vec3 wi = DiffuseLobe::sample(wo, u);
+            s = BsdfSample{wi, Vec3(0.0f), 0.0f, false, false, 1.0f};
+            break;
+        }
+        case kCoat: s = coat_.sample(wo, u); break;
+        case kMetal: s = metal_.sample(wo, u); break;
+        case kSpec: s = spec_.sample(wo, u); break;
+        case kTrans: s = p_.thin_walled ? thin_.sample(wo, u, u_lobe) : glass_.sample(wo, u, u_lobe); break;
+        default: break;
+    }
+    if (!s || s->wi.z == 0.0f) return std::nullopt;
+    if (s->specular) {
+        // A delta lobe: its value carries the weights of the layers and mixture around it.
+        float w = pr[lobe];
+        if (!(w > 0.0f)) return std::nullopt;
+        const float mo = std::fabs(wo.z), mi = std::fabs(s->wi.z);
+        float layers = lobe == kCoat ? sheen_scale(mo) * sheen_scale(mi) : layer_scale(mo) * layer_scale(mi);
+        float mix = lobe == kMetal ? metal_w_ : lobe == kSpec ? dielectric_w_ : lobe == kTrans ? trans_w_ : p_.clearcoat;
+        s->f *= layers * mix;
+        s->pdf *= w;
+        return s;
+    }
+    s->f = eval(wo, s->wi);
+    s->pdf = pdf(wo, s->wi);
+    if (!(s->pdf > 0.0f)) return std::nullopt;
+    return s;
+}
+
+}  // namespace ptcr

@@ -1,0 +1,77 @@
+#pragma once
+// The glTF 2.0 metallic-roughness BSDF with its KHR extensions, as a mixture of lobes in the
+// local shading frame:
+//
+//   f = sheen + s_sh(wo) s_sh(wi) [ clearcoat + s_cc(wo) s_cc(wi) base ]
+//   base = metallic * (conductor GGX + multiple-scattering compensation)
+//        + (1 - metallic) [ (1 - transmission) (specular GGX + diffuse) + transmission * BTDF ]
+//
+// - conductor: Schlick Fresnel with f0 = base colour (glTF), plus Kulla-Conty's compensation
+//   lobe so rough metals keep their energy;
+// - specular layer: Schlick with KHR_materials_specular's f0 and f90; the diffuse lobe under it
+//   is scaled by (1 - E(wo)) (1 - E(wi)) / (1 - E_avg) with E the layer's tabulated albedo, so
+//   the pair conserves energy exactly and stays reciprocal;
+// - transmission: a rough or smooth dielectric interface (exact Fresnel, TIR) for volumes, or
+//   a thin slab when thin-walled; tinted by the base colour (sqrt per crossing for volumes, so
+//   an enter-exit pair tints once);
+// - clearcoat (IOR 1.5 GGX) and sheen (Charlie) layers scale what is below them by one minus
+//   their albedo at both directions (reciprocal, never above one).
+// Lobes are chosen for sampling in proportion to their estimated albedo at wo.
+#include <optional>
+
+#include "renderer/materials/lobes.h"
+
+namespace ptcr {
+
+/// Material parameters at one shading point (textures already applied).
+struct PbrParams {
+    Vec3 base_color{0.8f};
+    float metallic = 0.0f;
+    Vec3 edge_tint{1.0f};  ///< f90 of the conductor
+    float roughness = 1.0f;  ///< perceptual; alpha = roughness^2
+    float ior = 1.5f;
+    float specular = 0.0f;   ///< KHR_materials_specular factor (f90 of the dielectric layer)
+    Vec3 specular_color{1.0f};
+    float transmission = 0.0f;
+    bool thin_walled = true;
+    float clearcoat = 0.0f;
+    float clearcoat_roughness = 0.0f;
+    Vec3 sheen_color{0.0f};
+    float sheen_roughness = 0.0f;
+};
+
+class PbrBsdf {
+public:
+    explicit PbrBsdf(const PbrParams& p);
+
+    Vec3 eval(const Vec3& wo, const Vec3& wi) const;
+    float pdf(const Vec3& wo, const Vec3& wi) const;
+    std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u, float uc) const;
+    /// True when every lobe is a delta (smooth mirror or glass): no light sampling.
+    bool is_specular() const { return all_specular_; }
+    /// True when the BSDF can send light through the surface.
+    bool has_transmission() const { return trans_w_ > 0.0f; }
+    /// The albedo-like colour for AOVs.
+    Vec3 albedo() const { return p_.base_color; }
+
+private:
+    enum Lobe { kSheen, kCoat, kMetal, kMetalMs, kSpec, kDiffuse, kTrans, kNumLobes };
+    void lobe_probs(const Vec3& wo, float probs[kNumLobes]) const;
+    float sheen_scale(float mu) const;
+    float coat_scale(float mu) const;
+    float layer_scale(float mu) const { return sheen_scale(mu) * coat_scale(mu); }
+    Vec3 diffuse_scale(float mu_o, float mu_i) const;
+    Vec3 metal_ms(float mu_o, float mu_i) const;
+
+    PbrParams p_;
+    GgxReflectionLobe metal_, spec_, coat_;
+    DielectricLobe glass_;
+    ThinDielectricLobe thin_;
+    SheenLobe sheen_;
+    Vec3 spec_f0_, spec_f90_, spec_avg_, metal_fms_;
+    float e1_avg_ = 1.0f;
+    float metal_w_, dielectric_w_, trans_w_;
+    bool all_specular_ = false;
+};
+
+}  // namespace ptcr

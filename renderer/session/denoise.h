@@ -1,0 +1,31 @@
+#pragma once
+// Denoising of a rendered image, as pure functions (safe to run on any thread, e.g. off the
+// viewer's UI thread): the edge-avoiding à-trous wavelet filter of Dammertz et al. 2010 with
+// SVGF-style edge-stopping weights (luminance against the estimated noise, normals, depth),
+// applied to the albedo-demodulated image; and the seed's 3x3 median filter for fireflies.
+#include <vector>
+
+#include "renderer/integrator/aov.h"
+#include "renderer/session/film.h"
+
+namespace ptcr {
+
+struct DenoiseSettings {
+    int iterations = 5;           ///< à-trous levels: the kernel spans 4 * 2^iterations pixels
+    float sigma_color = 4.0f;     ///< luminance weight: differences of sigma_color standard errors
+    float sigma_normal = 64.0f;   ///< normal weight: max(0, n_p·n_q)^sigma_normal
+    float sigma_depth = 1.0f;     ///< depth weight: in units of the local depth gradient
+    float strength = 1.0f;        ///< 0: input unchanged, 1: fully filtered (linear blend)
+    float median = 0.0f;          ///< blend of the 3x3 median applied first (0: off, 1: full)
+    bool demodulate = true;       ///< filter irradiance (colour / albedo), then multiply back
+};
+
+/// The denoised image (RGB floats, rows top first) of a snapshot guided by its AOVs (same size).
+/// With mismatched AOVs (size), only the median step and a luminance-guided filter run.
+std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& aovs, const DenoiseSettings& s);
+
+/// The seed's median filter: mix(pixel, component-wise median of its 3x3 neighbourhood,
+/// strength). Borders use the clamped neighbourhood.
+std::vector<float> median_3x3(const std::vector<float>& rgb, int width, int height, float strength = 1.0f);
+
+}  // namespace ptcr

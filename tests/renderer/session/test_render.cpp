@@ -1,0 +1,507 @@
+// Whole-renderer tests on analytic scenes: furnaces, light leaks, determinism, cancellation.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "engine/builtin_scenes.h"
+#include "engine/mesh_shapes.h"
+#include "renderer/image/image_io.h"
+#include "renderer/scene/render_scene.h"
+#include "renderer/session/render_session.h"
+#include "render_util.h"
+
+using namespace ptcr;
+
+namespace {
+
+FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
+                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
+                    SamplerKind sampler = SamplerKind::Independent) {
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    rs.spp = spp;
+    rs.threads = threads;
+    rs.seed = seed;
+    rs.max_pass_spp = max_pass;
+    rs.integrator.sampler = sampler;
+    return test::render_film(test::bake_clean(desc, bake), desc.cameras.at(0), rs);
+}
+
+}  // namespace
+
+TEST_CASE("White furnace: albedo 1 under a uniform environment of 1 renders exactly 1", "[render][furnace]") {
+    for (SamplerKind k : {SamplerKind::Independent, SamplerKind::Sobol}) {
+        FilmSnapshot s = render(make_furnace_scene(1.0f), 32, 32, 16, 0, {}, 0, 64, k);
+        REQUIRE(s.min_spp == 16);
+        for (size_t i = 0; i < s.rgb.size(); ++i) REQUIRE(std::fabs(s.rgb[i] - 1.0f) < 1e-5f);
+    }
+}
+
+TEST_CASE("Inside an emitting sphere of albedo 0.5 and emission 0.5 the radiance is 1, for every sampler", "[render][furnace][sobol]") {
+    // pbrt-v4's integrator test: L = Le + albedo L, so L = 0.5 / (1 - 0.5) = 1 everywhere. It
+    // exercises NEE towards the sphere from inside, MIS, Russian roulette and unbounded depth.
+    for (bool analytic : {true, false}) {
+        SceneDesc d;
+        MaterialId m = d.add_material(diffuse_material("glow", Vec3(0.5f), Vec3(0.5f), true));
+        ObjectDesc o;
+        o.material = m;
+        if (analytic) {
+            o.shape = ShapeKind::Sphere;
+        } else {
+            o.shape = ShapeKind::Mesh;
+            MeshDesc mesh = make_sphere_mesh(1.0f, 24, 48);
+            mesh.normals.clear();  // flat facets: shading normals would not conserve energy exactly
+            o.mesh = d.add_mesh(std::move(mesh));
+        }
+        d.add_object(o);
+        CameraDesc c;
+        c.position = {0.1, -0.2, 0.05};
+        c.target = {1, 0.3, 0.2};
+        c.vfov_deg = 90;
+        d.add_camera(c);
+        for (SamplerKind k : {SamplerKind::Independent, SamplerKind::Sobol}) {
+            SceneDesc dd = d;
+            FilmSnapshot s = render(dd, 16, 16, 256, 0, {}, 1, 64, k);
+            double sum = 0;
+            for (float v : s.rgb) sum += static_cast<double>(v);
+            double mean = sum / static_cast<double>(s.rgb.size());
+            INFO((analytic ? "analytic" : "mesh") << " sphere, sampler " << static_cast<int>(k) << ": mean " << mean);
+            CHECK(mean == Approx(1.0).epsilon(0.01));
+        }
+    }
+}
+
+TEST_CASE("Furnace through --background: albedo 0.5 gives 0.5 on the sphere", "[render][furnace]") {
+    SceneDesc desc = make_furnace_scene(0.5f);
+    desc.background.color = Vec3(0.0f);  // the override below must supply the environment
+    BakeOptions bake;
+    bake.background_override = Vec3(1.0f);
+    const int W = 48;
+    FilmSnapshot s = render(desc, W, W, 64, 0, bake);
+    // Pixels whose whole footprint is on the sphere: within the disc of the sphere's image.
+    // Sphere radius 1 at distance 4, vfov 30: angular radius asin(1/4) = 14.48 deg.
+    double sum = 0, sum_var = 0;
+    int n = 0;
+    const double tan_half = std::tan(15.0 * M_PI / 180), r_img = std::tan(std::asin(0.25));
+    for (int y = 0; y < W; ++y)
+        for (int x = 0; x < W; ++x) {
+            double sx = ((x + 0.5) / W * 2 - 1) * tan_half, sy = ((y + 0.5) / W * 2 - 1) * tan_half;
+            double r = std::sqrt(sx * sx + sy * sy);
+            if (r < 0.9 * r_img) {
+                sum += double(s.pixel(x, y).x);
+                sum_var += double(s.variance[static_cast<size_t>(y) * W + x]);
+                ++n;
+            } else if (r > 1.1 * r_img) {
+                REQUIRE(s.pixel(x, y).x == 1.0f);  // background seen directly
+            }
+        }
+    REQUIRE(n > 200);
+    double mean = sum / n, sigma = std::sqrt(sum_var) / n;
+    INFO("mean " << mean << " sigma " << sigma);
+    CHECK(std::fabs(mean - 0.5) < 4 * sigma + 1e-4);
+    CHECK(sigma < 0.01);
+}
+
+TEST_CASE("Furnace: a smooth glass sphere under a uniform environment renders 1", "[render][furnace]") {
+    SceneDesc desc = make_furnace_scene(1.0f);
+    MaterialDesc glass;
+    glass.name = "glass";
+    glass.base_color = Vec3(1.0f);
+    glass.transmission = 1.0f;
+    glass.thickness = 1.0f;  // a volume: refraction in and out
+    glass.roughness = 0.0f;
+    glass.ior = 1.5f;
+    desc.materials[0] = glass;
+    FilmSnapshot s = render(desc, 32, 32, 64);
+    double sum = 0;
+    for (float v : s.rgb) sum += double(v);
+    double mean = sum / double(s.rgb.size());
+    INFO("mean " << mean);
+    // Every path ends in the environment with weight exactly 1 (R + T = 1 at each interface,
+    // radiance scaling cancels on exit); Russian roulette only adds noise.
+    CHECK(mean == Approx(1.0).epsilon(0.01));
+    for (float v : s.rgb) CHECK(v < 1.5f);
+}
+
+TEST_CASE("Light leaks: a closed box lit only from outside is exactly black inside", "[render][leak]") {
+    // Offset 1e4 with scale 1e2: far from the origin. (With geometry much smaller than its
+    // distance from the origin, e.g. scale 1 at 1e4, hit points at inner corners can round
+    // onto the adjacent wall's plane; see docs/robustness.md.)
+    const std::pair<double, double> configs[] = {{1.0, 0.0}, {1e-4, 0.0}, {1e4, 0.0}, {1e2, 1e4}, {1e-2, 1.0}};
+    for (auto [scale, offset] : configs) {
+        {
+            SceneDesc s;
+            MaterialId white = s.add_material(diffuse_material("white", Vec3(0.9f), Vec3(0.0f), false));
+            MaterialId light = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(50.0f), true));
+            Vec3d o(offset, 0, 0);
+            ObjectDesc box;  // closed box of zero-thickness walls
+            box.shape = ShapeKind::Box;
+            box.material = white;
+            box.transform = translation_matrix(o) * scale_matrix(Vec3d(scale));
+            s.add_object(box);
+            // Emitters hugging the outside of the walls, and a bright environment.
+            ObjectDesc lamp;
+            lamp.shape = ShapeKind::Quad;
+            lamp.material = light;
+            lamp.transform = translation_matrix(o + Vec3d(0, 1.0001 * scale, 0)) * scale_matrix(Vec3d(scale));
+            s.add_object(lamp);
+            ObjectDesc ball;
+            ball.shape = ShapeKind::Sphere;
+            ball.material = light;
+            ball.transform = translation_matrix(o + Vec3d(1.3 * scale, 0, 0)) * scale_matrix(Vec3d(0.29 * scale));
+            s.add_object(ball);
+            s.background.color = Vec3(10.0f);
+            CameraDesc cam;
+            cam.position = o + Vec3d(0, 0, 0.5 * scale);
+            cam.target = o + Vec3d(0.3 * scale, 0.4 * scale, -scale);
+            cam.vfov_deg = 120;
+            s.add_camera(cam);
+            FilmSnapshot img = render(s, 24, 24, 16);
+            float maxv = 0.0f;
+            for (float v : img.rgb) maxv = std::max(maxv, v);
+            INFO("scale " << scale << " offset " << offset);
+            REQUIRE(maxv == 0.0f);
+        }
+    }
+}
+
+TEST_CASE("The same seed and spp give bit-identical images for any thread count and pass size", "[render][determinism]") {
+    SceneDesc desc = make_cornell_box();
+    FilmSnapshot a = render(desc, 40, 30, 8, 1);
+    FilmSnapshot b = render(desc, 40, 30, 8, 2);
+    FilmSnapshot c = render(desc, 40, 30, 8, 3, {}, 0, 1);  // passes of one sample each
+    REQUIRE(a.rgb == b.rgb);
+    REQUIRE(a.rgb == c.rgb);
+    FilmSnapshot d = render(desc, 40, 30, 8, 2, {}, 1);  // another seed: a different image
+    REQUIRE(a.rgb != d.rgb);
+}
+
+TEST_CASE("Cornell box: independent renders agree within their variance estimates", "[render]") {
+    // Two renders with different seeds estimate the same image: per pixel, the difference of
+    // their luminances divided by the combined standard error is close to a unit normal. A
+    // biased or seed-dependent estimator, or a wrong variance estimate, fails this.
+    SceneDesc desc = make_cornell_box();
+    const int W = 32;
+    FilmSnapshot a = render(desc, W, W, 64, 0, {}, 1), b = render(desc, W, W, 256, 0, {}, 2);
+    auto lum = [](const FilmSnapshot& s, size_t i) {
+        return 0.2126 * double(s.rgb[3 * i]) + 0.7152 * double(s.rgb[3 * i + 1]) + 0.0722 * double(s.rgb[3 * i + 2]);
+    };
+    double z2 = 0;
+    int n = 0, outliers = 0;
+    for (size_t i = 0; i < a.variance.size(); ++i) {
+        double v = double(a.variance[i]) + double(b.variance[i]);
+        if (v <= 0) {
+            REQUIRE(lum(a, i) == lum(b, i));  // noiseless pixels (none here) must agree exactly
+            continue;
+        }
+        double z = (lum(a, i) - lum(b, i)) / std::sqrt(v);
+        z2 += z * z;
+        ++n;
+        if (std::fabs(z) > 4.5) ++outliers;
+    }
+    INFO("mean z^2 " << z2 / n << " over " << n << " pixels, " << outliers << " beyond 4.5 sigma");
+    REQUIRE(n > W * W / 2);
+    CHECK(z2 / n > 0.7);
+    CHECK(z2 / n < 1.4);
+    CHECK(outliers <= 3);
+    // The walls have the expected colours: red on the left, green on the right.
+    Vec3 left = b.pixel(2, W / 2), right = b.pixel(W - 3, W / 2);
+    CHECK(left.x > 2 * left.y);
+    CHECK(right.y > 2 * right.x);
+}
+
+TEST_CASE("A render session cancels promptly and publishes only whole passes", "[render][session]") {
+    SceneDesc desc = make_cornell_box();
+    Diagnostics d;
+    auto scene = RenderScene::bake(desc, {}, d);
+    RenderSettings rs;
+    rs.width = 320;
+    rs.height = 320;
+    rs.spp = 0;  // unlimited
+    Camera cam(desc.cameras[0], rs.width, rs.height);
+    RenderSession session(scene, cam, rs);
+    session.start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    FilmSnapshot mid = session.snapshot();  // readable while workers run
+    auto t0 = std::chrono::steady_clock::now();
+    session.cancel();
+    session.wait();
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    WARN("cancel latency " << ms << " ms");
+    CHECK(ms < 5000);  // bounded, not a timing target (see bench/ for latency figures)
+    RenderProgress p = session.progress();
+    REQUIRE_FALSE(p.finished);
+    REQUIRE_FALSE(session.running());
+    FilmSnapshot end = session.snapshot();
+    REQUIRE(end.passes == p.passes);
+    if (mid.width) REQUIRE(mid.passes <= end.passes);
+}
+
+TEST_CASE("A session continuing a stopped session's film gives the uninterrupted image", "[render][session]") {
+    // Finished at a lower count, or cancelled in the middle of a pass (some pixels ahead of
+    // others): each pixel goes on with its own sample sequence, so the result is bit-identical.
+    SceneDesc desc = make_cornell_box();
+    auto scene = test::bake_clean(desc);
+    RenderSettings rs;
+    rs.width = 80;
+    rs.height = 60;
+    rs.spp = 24;
+    rs.threads = 2;
+    rs.tile_size = 4;
+    const Camera cam(desc.cameras[0], rs.width, rs.height);
+    const FilmSnapshot whole = test::render_film(scene, desc.cameras[0], rs);
+
+    RenderSettings part = rs;
+    part.spp = 5;
+    RenderSession first(scene, cam, part);
+    first.run();
+    RenderSession rest(scene, cam, rs, first.take_film());
+    CHECK(rest.snapshot().min_spp == 5);  // the continued state is published at once
+    CHECK(rest.progress().spp_done == 5);
+    rest.run();
+    CHECK(rest.progress().spp_done == 24);
+    CHECK(rest.snapshot().rgb == whole.rgb);
+    CHECK(rest.snapshot().variance == whole.variance);
+
+    int partial = 0;  // cancels that left some pixels ahead of others
+    for (int delay_us : {0, 2000, 15000, 40000}) {
+        RenderSettings unlimited = rs;
+        unlimited.spp = 0;
+        unlimited.max_pass_spp = 16;
+        RenderSession a(scene, cam, unlimited);
+        a.start();
+        std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+        a.cancel();
+        a.wait();
+        Film f = a.take_film();
+        REQUIRE(f.width() == rs.width);
+        uint64_t lo = ~uint64_t(0), hi = 0;
+        for (int y = 0; y < f.height(); ++y)
+            for (int x = 0; x < f.width(); ++x) lo = std::min(lo, f.pixel(x, y).count), hi = std::max(hi, f.pixel(x, y).count);
+        INFO("cancelled after " << delay_us << " us with " << lo << " to " << hi << " samples per pixel");
+        if (hi >= rs.spp) continue;  // the machine was fast: nothing to continue
+        partial += lo < hi;
+        RenderSession b(scene, cam, rs, std::move(f));
+        b.run();
+        CHECK(b.snapshot().min_spp == 24);
+        CHECK(b.snapshot().rgb == whole.rgb);
+    }
+    WARN(partial << " of 4 cancels stopped in the middle of a pass");
+    // A film of another size is not continued.
+    RenderSession other(scene, cam, rs, Film(8, 8));
+    CHECK(other.progress().spp_done == 0);
+}
+
+TEST_CASE("Invalid samples are counted, recorded as black and listed for replay", "[render]") {
+    // Two facing emitters at the largest finite radiance: their sum overflows to infinity.
+    SceneDesc s;
+    MaterialId hot = s.add_material(diffuse_material("hot", Vec3(0.5f), Vec3(3e38f), true));
+    for (double y : {-1.0, 1.0}) {
+        ObjectDesc q;
+        q.shape = ShapeKind::Quad;
+        q.material = hot;
+        q.transform = translation_matrix({0, y, 0}) * scale_matrix(Vec3d(10.0));
+        s.add_object(q);
+    }
+    CameraDesc cam;
+    cam.position = {0, 0, 0};
+    cam.target = {0, -1, 0.3};
+    cam.vfov_deg = 60;
+    s.add_camera(cam);
+    Diagnostics d;
+    auto scene = RenderScene::bake(s, {}, d);
+    RenderSettings rs;
+    rs.width = 8;
+    rs.height = 8;
+    rs.spp = 4;
+    RenderSession session(scene, Camera(cam, 8, 8), rs);
+    session.run();
+    RenderProgress p = session.progress();
+    REQUIRE(p.invalid_samples > 0);
+    auto list = session.invalid_samples();
+    REQUIRE_FALSE(list.empty());
+    CHECK(list[0].x >= 0);
+    CHECK(list[0].x < 8);
+    FilmSnapshot snap = session.snapshot();
+    for (float v : snap.rgb) REQUIRE(std::isfinite(v));
+}
+
+TEST_CASE("Thin lens: rays through a pixel meet on the focal plane; pinhole rays share the origin", "[render][camera]") {
+    CameraDesc c;
+    c.position = {1, 2, 3};
+    c.target = {1, 2, -7};  // focus distance 10 by default
+    c.vfov_deg = 50;
+    c.fstop = 1.4;
+    Camera cam(c, 64, 48);
+    REQUIRE(cam.has_depth_of_field());
+    for (Vec2 lens : {Vec2(0.1f, 0.2f), Vec2(0.9f, 0.5f), Vec2(0.5f, 0.99f)}) {
+        Ray a = cam.generate_ray(10.5f, 7.25f, Vec2(0.5f));
+        Ray b = cam.generate_ray(10.5f, 7.25f, lens);
+        // Both reach the plane z = -7 at the same point.
+        float ta = (-7.0f - a.o.z) / a.d.z, tb = (-7.0f - b.o.z) / b.d.z;
+        Vec3 pa = a.o + ta * a.d, pb = b.o + tb * b.d;
+        CHECK(glm::length(pa - pb) < 1e-4f);
+        CHECK(glm::length(b.o - a.o) > 0.0f);
+        // The lens radius follows the f-stop: f / (2 N) with f from a 24 mm sensor.
+        CHECK(glm::length(b.o - Vec3(1, 2, 3)) <= float(effective_aperture_radius(c)) * 1.0001f);
+    }
+    c.fstop = 0;
+    Camera pin(c, 64, 48);
+    REQUIRE_FALSE(pin.has_depth_of_field());
+    Ray r = pin.generate_ray(0.0f, 0.0f, Vec2(0.3f));
+    CHECK(r.o == Vec3(1, 2, 3));
+    // The top-left corner ray is up and to the left; the vertical FOV is exact.
+    CHECK(r.d.y > 0);
+    CHECK(r.d.x < 0);
+    Ray top = pin.generate_ray(32.0f, 0.0f, Vec2(0.0f));
+    CHECK(std::atan2(top.d.y, -top.d.z) == Approx(25.0 * M_PI / 180).epsilon(1e-5));
+}
+
+TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform and cosine emitters", "[render]") {
+    // The same emitter once as a sampled light, once hidden from light sampling (an emissive
+    // texture of constant 1 makes the renderer find it by BSDF sampling only).
+    for (int cfg = 0; cfg < 3; ++cfg) {
+        const bool cosine = cfg == 2, specular_floor = cfg >= 1;
+        auto make = [&](bool hide) {
+            SceneDesc s;
+            MaterialDesc floor = diffuse_material("floor", Vec3(0.7f));
+            floor.metallic = 0.0f;
+            floor.specular = specular_floor ? 1.0f : 0.0f;
+            floor.roughness = 0.4f;
+            MaterialId fm = s.add_material(floor);
+            MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(4.0f, 3.0f, 2.0f));
+            lamp.cosine_emission = cosine;
+            if (hide) {
+                TextureDesc one;
+                one.kind = TextureDesc::Kind::Checker;
+                one.checker_a = one.checker_b = Vec3(1.0f);
+                lamp.emissive_texture.texture = s.add_texture(one);
+            }
+            MaterialId lm = s.add_material(lamp);
+            ObjectDesc f;
+            f.shape = ShapeKind::Quad;
+            f.material = fm;
+            f.transform = scale_matrix({3, 1, 3});
+            s.add_object(f);
+            ObjectDesc l;
+            l.shape = ShapeKind::Quad;
+            l.material = lm;
+            // Large and close, so that BSDF sampling alone finds it often enough for its error
+            // to be near-Gaussian at this sample count.
+            l.transform = compose_trs({0.3, 1.2, 0}, {180, 0, 20}, {1.8, 1, 1.8});  // faces down
+            s.add_object(l);
+            CameraDesc cam;
+            cam.position = {0, 2.5, 3.5};
+            cam.target = {0, 0, 0};
+            cam.vfov_deg = 50;
+            s.add_camera(cam);
+            return s;
+        };
+        const char* mode = std::getenv("PTCR_DBG_MODE");
+        int m = mode ? std::atoi(mode) : 0;
+        FilmSnapshot a = render(make(m == 2), 24, 24, m == 2 ? 1024 : 256, 0, {}, 1);
+        FilmSnapshot b = render(make(m != 1), 24, 24, m == 1 ? 256 : 1024, 0, {}, 2);
+        // Compare 2x2-pixel blocks: sums of independent pixels are closer to Gaussian.
+        double z2 = 0;
+        int n = 0;
+        for (int by = 0; by < 24; by += 2)
+            for (int bx = 0; bx < 24; bx += 2) {
+                double la = 0, lb = 0, v = 0;
+                for (int y = by; y < by + 2; ++y)
+                    for (int x = bx; x < bx + 2; ++x) {
+                        size_t i = static_cast<size_t>(y) * 24 + x;
+                        la += 0.2126 * double(a.rgb[3 * i]) + 0.7152 * double(a.rgb[3 * i + 1]) + 0.0722 * double(a.rgb[3 * i + 2]);
+                        lb += 0.2126 * double(b.rgb[3 * i]) + 0.7152 * double(b.rgb[3 * i + 1]) + 0.0722 * double(b.rgb[3 * i + 2]);
+                        v += double(a.variance[i]) + double(b.variance[i]);
+                    }
+                if (v <= 0) continue;
+                z2 += (la - lb) * (la - lb) / v;
+                ++n;
+            }
+        if (std::getenv("PTCR_DBG_MODE")) {
+            ImageRgbF va{a.width, a.height, a.rgb}, vb{b.width, b.height, b.rgb};
+            for (size_t i = 0; i < a.variance.size(); ++i) { va.rgb[3 * i + 2] = a.variance[i]; vb.rgb[3 * i + 2] = b.variance[i]; }
+            write_image("/tmp/r/mis_a" + std::to_string(cfg) + ".pfm", va);
+            write_image("/tmp/r/mis_b" + std::to_string(cfg) + ".pfm", vb);
+        }
+        double ma = 0, mb = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i) { ma += double(a.rgb[i]); mb += double(b.rgb[i]); }
+        INFO("config " << cfg << (cosine ? " cosine" : " uniform") << " emitter: mean z^2 " << z2 / n << " over " << n << "; means " << ma << " vs " << mb);
+        REQUIRE(n > 50);
+        CHECK(z2 / n < 1.5);
+        CHECK(z2 / n > 0.6);
+    }
+}
+
+TEST_CASE("Every built-in scene renders a few samples without NaN or Inf", "[render]") {
+    for (const auto& b : builtin_scenes()) {
+        auto d = make_builtin_scene(b.name);
+        REQUIRE(d);
+        INFO(b.name);
+        FilmSnapshot s = render(*d, 12, 12, 2);
+        REQUIRE(s.min_spp == 2);
+    }
+}
+
+TEST_CASE("A camera inside a closed fog volume sees through the fog from its first segment", "[render][media]") {
+    // An index-matched, purely absorbing box around the camera in front of a uniform
+    // environment of 1: every pixel sees exp(-sigma_a * distance to the box's wall).
+    SceneDesc d;
+    MaterialDesc m;
+    m.name = "absorbing air";
+    m.base_color = Vec3(1.0f);
+    m.transmission = 1.0f;
+    m.thickness = 1.0f;
+    m.roughness = 0.0f;
+    m.ior = 1.0f;
+    m.attenuation_color = Vec3(std::exp(-0.5f));
+    m.attenuation_distance = 1.0f;  // sigma_a = 0.5
+    ObjectDesc o;
+    o.shape = ShapeKind::Box;
+    o.material = d.add_material(m);
+    o.transform = scale_matrix(Vec3d(2.0));
+    d.add_object(o);
+    CameraDesc c;
+    c.position = {0, 0, 0};
+    c.target = {0, 0, -1};
+    c.vfov_deg = 10;
+    d.add_camera(c);
+    d.background.color = Vec3(1.0f);
+    FilmSnapshot s = render(d, 8, 8, 4);
+    // The centre pixels look at the wall at z = -2: transmittance exp(-0.5 * 2).
+    const Vec3 centre = s.pixel(4, 4);
+    CHECK(centre.x == Approx(std::exp(-1.0f)).epsilon(0.01));
+}
+
+TEST_CASE("The Bounce debug view splits the image by bounce count: the views sum to the beauty image", "[render][debug]") {
+    SceneDesc d = make_cornell_box();
+    Diagnostics diag;
+    auto scene = RenderScene::bake(d, {}, diag);
+    auto run = [&](DebugView v, int bounce) {
+        RenderSettings rs;
+        rs.width = rs.height = 8;
+        rs.spp = 4;
+        rs.integrator.max_bounces = 3;
+        rs.integrator.debug_view = v;
+        rs.integrator.debug_bounce = bounce;
+        Camera cam(d.cameras[0], 8, 8);
+        RenderSession s(scene, cam, rs);
+        s.run();
+        return s.snapshot();
+    };
+    FilmSnapshot beauty = run(DebugView::Beauty, 0);
+    std::vector<double> sum(beauty.rgb.size(), 0.0);
+    double direct = 0, indirect = 0;
+    for (int b = 0; b <= 3; ++b) {
+        FilmSnapshot s = run(DebugView::Bounce, b);
+        for (size_t i = 0; i < sum.size(); ++i) sum[i] += static_cast<double>(s.rgb[i]);
+        for (float v : s.rgb) (b == 1 ? direct : indirect) += static_cast<double>(v);
+    }
+    for (size_t i = 0; i < sum.size(); ++i) REQUIRE(sum[i] == Approx(static_cast<double>(beauty.rgb[i])).margin(1e-5).epsilon(1e-4));
+    CHECK(direct > 0.0);
+    CHECK(indirect > 0.0);
+}
