@@ -4,6 +4,8 @@ add_library(ptcr_renderer STATIC
   geometry/bvh.cpp
   geometry/bvh_spatial.cpp
   geometry/mesh_geometry.cpp
+  geometry/scene_geometry.cpp
+  geometry/scene_geometry_bake.cpp
   geometry/sphere.cpp
   geometry/triangle.cpp
   geometry/wide_bvh.cpp
@@ -14,6 +16,7 @@ add_library(ptcr_renderer STATIC
   materials/pbr_bsdf.cpp
   materials/texture.cpp
   # lights/
+  lights/area_lights.cpp
   lights/environment.cpp
   lights/light_tree.cpp
   lights/lights.cpp

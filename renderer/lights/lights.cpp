@@ -16,13 +16,13 @@ double Light::power() const {
     return (two_sided ? 2.0 : 1.0) * per_area * area * double(luminance(emission));
 }
 
-std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& light) {
+std::optional<LightBounds> light_bounds(const Light& light, const LightShapes& shapes) {
     LightBounds b;
     const double power = light.power();
     b.phi = std::isfinite(power) ? static_cast<float>(std::fmin(power, 1e30)) : 0.0f;
     switch (light.kind) {
     case LightKind::Triangle: {
-        const TriangleVerts& t = scene.emitter_triangle(light.index);
+        const TriangleVerts& t = shapes.triangles[light.index];
         b.box.grow(t.p0);
         b.box.grow(t.p1);
         b.box.grow(t.p2);
@@ -39,12 +39,12 @@ std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& l
         return b;
     }
     case LightKind::Sphere:
-        b.box = scene.sphere(light.index).bounds();
+        b.box = shapes.spheres[light.index].bounds();
         b.cos_o = -1.0f;
         b.cos_e = 0.0f;
         return b;
     case LightKind::Punctual: {
-        const PunctualLight& p = scene.lighting().punctual[light.index];
+        const PunctualLight& p = shapes.punctual[light.index];
         if (p.kind == LightDesc::Kind::Directional) return std::nullopt;
         b.box.grow(p.position);
         if (p.kind == LightDesc::Kind::Spot) {
@@ -63,8 +63,7 @@ std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& l
     return std::nullopt;
 }
 
-void LightSampler::build(const RenderScene& scene, LightSelection selection) {
-    const std::vector<Light>& lights = scene.lights();
+void LightSampler::build(const std::vector<Light>& lights, const LightShapes& shapes, LightSelection selection) {
     selection_ = selection;
     slot_.clear();
     distant_.clear();
@@ -80,7 +79,7 @@ void LightSampler::build(const RenderScene& scene, LightSelection selection) {
     slot_.assign(lights.size(), -1);
     double p_bounded = 0.0, p_far = 0.0;
     for (size_t i = 0; i < lights.size(); ++i) {
-        auto b = light_bounds(scene, lights[i]);
+        auto b = light_bounds(lights[i], shapes);
         const double pw = lights[i].power();
         if (b) {
             bounds[i] = *b;

@@ -1,17 +1,24 @@
 #pragma once
-// Emitters and their sampling. Emissive triangles and spheres are area lights; the sun,
-// environment (map or sky) and punctual lights (renderer/lights/scene_lighting.h) join them in one
-// LightSampler. It chooses a light by power alone, or (the default) the distant lights by power
-// with a fixed probability and the bounded ones with a light tree (renderer/lights/light_tree.h) that
-// favours lights near and facing the reference point (docs/lights.md).
+// Emitters and their sampling. Emissive triangles and spheres are area lights
+// (renderer/lights/area_lights.h); the sun, environment (map or sky) and punctual lights
+// (renderer/lights/scene_lighting.h) join them in one list, from which one LightSampler
+// chooses. By default (LightSelection::Tree) it picks the distant lights by power with a fixed
+// probability and the bounded ones with a light tree (renderer/lights/light_tree.h) that
+// favours lights near and facing the reference point; LightSelection::Power picks every light
+// by power alone (docs/lights.md). Scenes with more than 65,536 lights use Power, since the
+// tree takes seconds to build for them (RenderScene::bake).
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "engine/math.h"
 #include "renderer/lights/light_strategy.h"
 #include "renderer/lights/light_tree.h"
+#include "renderer/lights/punctual.h"
+#include "renderer/geometry/mesh_geometry.h"
 #include "renderer/geometry/ray.h"
+#include "renderer/geometry/sphere.h"
 #include "renderer/sampling/sampling.h"
 
 namespace ptcr {
@@ -53,14 +60,22 @@ enum class LightSelection : uint8_t {
     Tree,   ///< distant lights by power, bounded lights by a light tree (depends on the point)
 };
 
+/// The shapes that lights index (Light::index): world-space emissive triangles, the scene's
+/// spheres and its punctual lights.
+struct LightShapes {
+    std::span<const TriangleVerts> triangles;
+    std::span<const SphereShape> spheres;
+    std::span<const PunctualLight> punctual;
+};
+
 /// Bounds of a light for the light tree; nothing for distant lights (sun, environment,
 /// directional), which the tree leaves out.
-std::optional<LightBounds> light_bounds(const RenderScene& scene, const Light& light);
+std::optional<LightBounds> light_bounds(const Light& light, const LightShapes& shapes);
 
 class LightSampler {
 public:
-    /// Builds over scene.lights(); the tree's bounds come from the scene's geometry.
-    void build(const RenderScene& scene, LightSelection selection);
+    /// Builds over `lights`; the tree's bounds come from the shapes they index.
+    void build(const std::vector<Light>& lights, const LightShapes& shapes, LightSelection selection);
     bool empty() const { return dist_.empty(); }
     LightSelection selection() const { return selection_; }
     /// A light chosen from the point `p`; nothing when no light can reach it.

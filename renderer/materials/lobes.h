@@ -10,8 +10,6 @@
 
 namespace ptcr {
 
-enum class LobeFlags : uint8_t { None = 0, Reflection = 1, Transmission = 2, Specular = 4 };
-
 /// Direction sampled from a BSDF. `f` is the BSDF value (for specular samples, the value that
 /// makes f * |cos| / pdf the sample weight).
 struct BsdfSample {

@@ -84,7 +84,7 @@ float RenderScene::eval_alpha(const SurfaceInteraction& si) const {
     const MaterialDesc& d = mat.desc;
     const Vec2 uvs[2] = {si.uv, si.uv1};
     float a = d.alpha * si.color.w;
-    if (d.base_color_texture.present()) a *= textures_->eval(d.base_color_texture, uvs, true).w;
+    if (d.base_color_texture.present()) a *= textures_.store->eval(d.base_color_texture, uvs, true).w;
     if (d.alpha_mode == AlphaMode::Mask) return a >= d.alpha_cutoff ? 1.0f : 0.0f;
     return glm::clamp(a, 0.0f, 1.0f);
 }
@@ -101,7 +101,7 @@ MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
     const MaterialDesc& d = mat.desc;
     const Vec2 uvs[2] = {si.uv, si.uv1};
     auto tex = [&](const TextureSlot& slot, bool srgb) {
-        return slot.present() ? textures_->eval(slot, uvs, srgb) : Vec4(1.0f);
+        return slot.present() ? textures_.store->eval(slot, uvs, srgb) : Vec4(1.0f);
     };
     Vec4 bc = tex(d.base_color_texture, true);
     Vec3 base = d.base_color * Vec3(bc) * Vec3(si.color);

@@ -260,4 +260,17 @@ Vec4 TextureStore::eval(const TextureSlot& slot, const Vec2 uv_sets[2], bool srg
     return eval(slot.texture, uv, srgb);
 }
 
+BakedTextures bake_textures(const SceneDesc& desc, const BakedTextures* reuse) {
+    BakedTextures t;
+    for (size_t i = 0; i < desc.images.size(); ++i) t.images.push_back(desc.images.shared(i));
+    if (reuse && reuse->images == t.images && reuse->descs == desc.textures) {
+        t.store = reuse->store;
+        t.diag = reuse->diag;
+    } else {
+        t.store = std::make_shared<const TextureStore>(desc.images, desc.textures, t.diag);
+    }
+    t.descs = desc.textures;
+    return t;
+}
+
 }  // namespace ptcr

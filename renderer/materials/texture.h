@@ -3,6 +3,7 @@
 // per slot) and procedural patterns, in linear RGBA.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/diagnostics.h"
@@ -51,5 +52,15 @@ private:
     /// Byte to value: v / 255, and the sRGB electro-optical curve of v / 255.
     std::array<float, 256> linear_lut_{}, srgb_lut_{};
 };
+
+/// A scene's textures as baked, with what they were baked from: a later bake whose images
+/// (CowList identity) and texture descriptions are unchanged shares the store.
+struct BakedTextures {
+    std::shared_ptr<const TextureStore> store;
+    std::vector<std::shared_ptr<const Image>> images;
+    std::vector<TextureDesc> descs;
+    Diagnostics diag;  ///< the store's warnings (reported again by every bake that shares it)
+};
+BakedTextures bake_textures(const SceneDesc& desc, const BakedTextures* reuse);
 
 }  // namespace ptcr

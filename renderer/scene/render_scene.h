@@ -1,15 +1,16 @@
 #pragma once
-// The baked, read-only render scene: geometry in two levels, materials, lights and the camera
-// set. Built from a SceneDesc; shared between threads.
-//
-// Two levels. Every mesh object is an instance: a transform and a material over the mesh's own
-// geometry (renderer/geometry/mesh_geometry.h: object-space triangles, shading attributes and a wide
-// BVH), shared by all objects that use the mesh. Quads and boxes are flattened into one
-// world-space "static" geometry. A top-level wide BVH holds the instances and the analytic
-// spheres. Baking with `reuse` (the previous bake of the same document) keeps every mesh
-// geometry whose MeshDesc is unchanged (CowList identity), the static geometry when no quad
-// or box changed, the textures and the baked sky: moving an object rebuilds only the top
-// level and the light list, whatever the size of its mesh.
+// The baked, read-only render scene: a thin aggregate of the parts baked from a SceneDesc, each
+// by its own function that owns its output, shared between threads:
+//   textures      bake_textures            renderer/materials/texture.h
+//   materials     bake_material            renderer/materials/material.h
+//   media         bake_media               renderer/media/medium.h
+//   geometry      SceneGeometry::bake      renderer/geometry/scene_geometry.h (two levels, queries)
+//   area lights   collect_area_lights      renderer/lights/area_lights.h
+//   lighting      bake_lighting            renderer/lights/scene_lighting.h (background, sun, punctual)
+//   light choice  LightSampler::build      renderer/lights/lights.h
+// Baking with `reuse` (the previous bake of the same document) shares every part that did not
+// change: moving an object rebuilds only the top level and the light list, whatever the size of
+// its mesh (docs/editing.md).
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -17,37 +18,15 @@
 
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
-#include "renderer/geometry/bvh.h"
 #include "renderer/scene/effects.h"
 #include "renderer/lights/lights.h"
-#include "renderer/geometry/mesh_geometry.h"
+#include "renderer/geometry/scene_geometry.h"
 #include "renderer/materials/material.h"
 #include "renderer/lights/scene_lighting.h"
 #include "renderer/media/medium.h"
-#include "renderer/geometry/sphere.h"
 #include "renderer/materials/texture.h"
-#include "renderer/geometry/wide_bvh.h"
 
 namespace ptcr {
-
-struct PrimInfo {
-    int32_t material = 0;
-    int32_t light = -1;   ///< index into lights, or -1
-    int32_t object = -1;  ///< index of the SceneDesc object it came from
-};
-
-/// Everything known about a ray's closest hit, in world space.
-struct SurfaceInteraction {
-    SurfacePoint sp;   ///< point, error bound, geometric normal (as authored, not flipped)
-    Vec3 ns{0.0f};     ///< interpolated shading normal (not normal-mapped)
-    Vec2 uv{0.0f};
-    Vec2 uv1{0.0f};
-    Vec4 tangent{0.0f};  ///< xyz world tangent along +u, w handedness; zero when unknown
-    Vec4 color{1.0f};    ///< vertex colour (linear RGBA)
-    float t = 0.0f;
-    uint32_t prim = 0;
-    PrimInfo info;      ///< material, light and object of the primitive hit
-};
 
 /// The material evaluated at a surface point: textures applied, normal map resolved.
 struct MaterialPoint {
@@ -77,18 +56,20 @@ public:
                                                    Diagnostics& diag, const RenderScene* reuse = nullptr);
 
     /// Closest hit over t in (0, t_max).
-    std::optional<SurfaceInteraction> intersect(const Ray& ray, float t_max = kInfinity) const;
+    std::optional<SurfaceInteraction> intersect(const Ray& ray, float t_max = kInfinity) const {
+        return geometry_.intersect(ray, t_max);
+    }
     /// True if anything is hit over t in (0, t_max).
-    bool occluded(const Ray& ray, float t_max) const;
+    bool occluded(const Ray& ray, float t_max) const { return geometry_.occluded(ray, t_max); }
     /// Work a closest-hit query does: BVH nodes visited plus primitives tested (debug view).
-    uint32_t traversal_cost(const Ray& ray) const;
+    uint32_t traversal_cost(const Ray& ray) const { return geometry_.traversal_cost(ray); }
 
     const Material& material(int32_t id) const { return materials_[static_cast<size_t>(id)]; }
     /// Evaluates the hit's material: textures, vertex colour, normal map, alpha.
     MaterialPoint eval_material(const SurfaceInteraction& si) const;
     /// Coverage of the surface at a hit (alpha mask / blend), without building a BSDF.
     float eval_alpha(const SurfaceInteraction& si) const;
-    const TextureStore& textures() const { return *textures_; }
+    const TextureStore& textures() const { return *textures_.store; }
     const std::vector<Light>& lights() const { return lights_; }
     const LightSampler& light_sampler() const { return light_sampler_; }
     /// Constant background radiance (black when the background is a map or sky).
@@ -104,68 +85,47 @@ public:
     /// True when some material is an index-matched medium boundary (Material::index_matched).
     bool has_index_matched() const { return media_.index_matched; }
     const EffectSet& effects() const { return effects_; }
-    const Aabb& bounds() const { return bounds_; }
+    /// The two-level geometry (renderer/geometry/scene_geometry.h).
+    const SceneGeometry& geometry() const { return geometry_; }
+    const Aabb& bounds() const { return geometry_.bounds(); }
     /// Triangles over all instances (global primitive ids 0..triangle_count()-1), then spheres.
-    size_t triangle_count() const { return ntri_; }
-    size_t sphere_count() const { return spheres_.size(); }
+    size_t triangle_count() const { return geometry_.triangle_count(); }
+    size_t sphere_count() const { return geometry_.sphere_count(); }
     /// World-space vertices of triangle `prim` (global id < triangle_count()).
-    TriangleVerts triangle(uint32_t prim) const;
+    TriangleVerts triangle(uint32_t prim) const { return geometry_.triangle(prim); }
     /// All triangles in world space, in global id order (benchmarks, other backends).
-    std::vector<TriangleVerts> world_triangles() const;
+    std::vector<TriangleVerts> world_triangles() const { return geometry_.world_triangles(); }
     /// World-space vertices of emissive triangle `i` (Light::index of a triangle light).
     const TriangleVerts& emitter_triangle(uint32_t i) const { return emitter_tris_[i]; }
-    const SphereShape& sphere(size_t i) const { return spheres_[i]; }
+    const SphereShape& sphere(size_t i) const { return geometry_.sphere(i); }
     /// Instances of the top level (the static geometry, when present, is instance 0).
-    const std::vector<Instance>& instances() const { return instances_; }
+    const std::vector<Instance>& instances() const { return geometry_.instances(); }
     /// The top-level BVH over instances and spheres.
-    const WideBvh& top_level() const { return top_; }
+    const WideBvh& top_level() const { return geometry_.top_level(); }
     /// Seconds spent building BVHs in this bake (only what was not reused).
-    double bvh_build_seconds() const { return bvh_build_seconds_; }
+    double bvh_build_seconds() const { return geometry_.bvh_build_seconds(); }
     /// Seconds the whole bake took, and how many mesh geometries it built or reused.
     double bake_seconds() const { return bake_seconds_; }
-    size_t geometries_built() const { return geometries_built_; }
-    size_t geometries_reused() const { return geometries_reused_; }
+    size_t geometries_built() const { return geometry_.geometries_built(); }
+    size_t geometries_reused() const { return geometry_.geometries_reused(); }
     /// Of the geometries built, how many refit an earlier BVH (only vertices had moved).
-    size_t geometries_refit() const { return geometries_refit_; }
+    size_t geometries_refit() const { return geometry_.geometries_refit(); }
     /// Bytes of geometry and BVHs (shared geometries counted once).
-    size_t geometry_bytes() const;
-    struct BvhSummary {
-        size_t instances = 0, geometries = 0;  ///< geometries: distinct (shared counted once)
-        size_t nodes = 0;      ///< wide nodes over the top level and every distinct geometry
-        size_t top_nodes = 0;  ///< wide nodes of the top level
-    };
-    BvhSummary bvh_summary() const;
+    size_t geometry_bytes() const { return geometry_.bytes(); }
+    using BvhSummary = SceneGeometry::BvhSummary;
+    BvhSummary bvh_summary() const { return geometry_.bvh_summary(); }
 
 private:
-    struct HitCtx;
-    static float top_test(void* ctx, uint32_t entry, const Ray& ray, float t_max);
-    /// Index of the instance that holds global triangle `prim`.
-    size_t instance_of(uint32_t prim) const;
-    SurfaceInteraction make_interaction(const HitCtx& h, float t) const;
-
-    std::vector<Instance> instances_;
-    std::vector<uint32_t> instance_prim_base_;  ///< sorted: first global id of each instance
-    uint32_t ntri_ = 0;
-    std::vector<SphereShape> spheres_;
-    std::vector<PrimInfo> sphere_info_;
-    std::vector<TriangleVerts> emitter_tris_;  ///< world space, indexed by Light::index
-    std::shared_ptr<const TextureStore> textures_;
+    BakedTextures textures_;
     std::vector<Material> materials_;
-    std::vector<Light> lights_;
-    LightSampler light_sampler_;
     MediaSet media_;
-    WideBvh top_;
-    bool use_bvh_ = true;
-    bool scalar_traversal_ = false;
+    SceneGeometry geometry_;
+    std::vector<Light> lights_;
+    std::vector<TriangleVerts> emitter_tris_;  ///< world space, indexed by Light::index
+    LightSampler light_sampler_;
     SceneLighting lighting_;
     EffectSet effects_;
-    Aabb bounds_;
-    double bvh_build_seconds_ = 0.0, bake_seconds_ = 0.0;
-    // What the textures were baked from (reused by a later bake when unchanged).
-    std::vector<std::shared_ptr<const Image>> texture_images_;
-    std::vector<TextureDesc> texture_descs_;
-    Diagnostics texture_diag_;
-    size_t geometries_built_ = 0, geometries_reused_ = 0, geometries_refit_ = 0;
+    double bake_seconds_ = 0.0;
 };
 
 }  // namespace ptcr
