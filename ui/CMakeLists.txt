@@ -3,6 +3,7 @@
 # libepoxy and Dear ImGui and is skipped, with a message, when they are missing.
 add_library(ptcr_view_core STATIC
   render_controller.cpp
+  render_worker.cpp
   denoise_worker.cpp
   camera_controller.cpp
   selection_mask.cpp

@@ -144,7 +144,7 @@ void App::replace_document(SceneDesc scene, const std::string& path, std::shared
         // The renderer gets the loader's copy now; the document's version 0 is what it shows.
         seen_version_ = doc_->version();
         static_cast<void>(doc_->take_changes());
-        ctrl_.set_scene(std::move(render_copy), (doc_generation_ << 40) | seen_version_);
+        ctrl_.set_scene(std::move(render_copy), SceneVersion{doc_generation_, seen_version_}.key());
         scene_dirty_ = false;
     }
     // The viewer camera: the scene's first camera, or one framing the scene.
@@ -306,7 +306,7 @@ void App::sync_render() {
     // The copy handed to the bake costs time on this thread for big meshes (the dragon: tens
     // of ms), so while a bake is still pending only the newest version is sent afterwards.
     if (scene_dirty_ && !ctrl_.bake_pending()) {
-        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), (doc_generation_ << 40) | seen_version_);
+        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), SceneVersion{doc_generation_, seen_version_}.key());
         scene_dirty_ = false;
     }
     if (autofocus_) autofocus();
@@ -385,9 +385,9 @@ void App::draw_overlay() {
         dl->AddText(ImVec2(x, y), IM_COL32(255, 170, 40, 240), name.c_str());
     }
     // Until the first image of a new scene is shown, say why the view is empty or old.
-    // (A document's versions carry its generation in the top bits; edits re-bake silently.)
+    // (A scene version names its document: ui/scene_version.h; edits re-bake silently.)
     uint64_t baked_version = 0;
-    const bool baked_new = ctrl_.baked_scene(&baked_version) && (baked_version >> 40) == doc_generation_;
+    const bool baked_new = ctrl_.baked_scene(&baked_version) && SceneVersion::from_key(baked_version).generation == doc_generation_;
     if ((load_ && load_->mode != LoadJob::Mode::Environment) || (!baked_new && !ctrl_.bake_diagnostics().has_errors())) {
         const std::string what = load_ ? "loading " + std::filesystem::path(load_->path).filename().string() + " ..."
                                        : std::string("preparing the scene ...");

@@ -17,6 +17,7 @@
 #include "ui/file_dialog.h"
 #include "ui/gl_display.h"
 #include "ui/render_controller.h"
+#include "ui/scene_version.h"
 #include "ui/selection_mask.h"
 #include "ui/viewer.h"
 
@@ -148,8 +149,8 @@ private:
     Panels panels_;
 
     uint64_t seen_version_ = ~uint64_t(0);
-    uint64_t doc_generation_ = 0;
-    bool scene_dirty_ = false;  ///< the document changed since the scene was last sent  ///< documents opened so far: keeps scene versions unique
+    uint64_t doc_generation_ = 0;  ///< documents opened so far (SceneVersion::generation)
+    bool scene_dirty_ = false;  ///< the document changed since the scene was last sent
     uint64_t shown_serial_ = 0;
     bool shown_preview_ = false;
     CameraDesc sent_camera_;

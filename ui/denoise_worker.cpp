@@ -12,13 +12,6 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
-bool ViewDenoiseSettings::operator==(const ViewDenoiseSettings& o) const {
-    const DenoiseSettings &a = params, &b = o.params;
-    return mode == o.mode && a.iterations == b.iterations && a.sigma_color == b.sigma_color &&
-           a.sigma_normal == b.sigma_normal && a.sigma_depth == b.sigma_depth && a.strength == b.strength &&
-           a.median == b.median && a.demodulate == b.demodulate;
-}
-
 std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs, const ViewDenoiseSettings& s) {
     switch (s.mode) {
     case DenoiseMode::Off: return film.rgb;
@@ -87,7 +80,7 @@ void DenoiseWorker::loop() {
             if (job.settings.mode == DenoiseMode::ATrous && job.scene &&
                 (!have_aovs_ || aov_key_ != job.aov_key || aovs_.width != in.width || aovs_.height != in.height)) {
                 const auto t0 = Clock::now();
-                aovs_ = render_aovs(*job.scene, Camera(job.camera, in.width, in.height), kAovSpp, job.seed, job.threads);
+                aovs_ = render_aovs(*job.scene, Camera(job.camera, in.width, in.height), kAovGuideSpp, job.seed, job.threads);
                 aov_key_ = job.aov_key;
                 have_aovs_ = true;
                 r.aov_seconds = seconds_since(t0);

@@ -26,7 +26,7 @@ struct ViewDenoiseSettings {
     /// À-trous: iterations, sigma_color, sigma_normal, sigma_depth, strength. Median: strength
     /// is the blend of the 3x3 median. `median` and `demodulate` are used as they are.
     DenoiseSettings params;
-    bool operator==(const ViewDenoiseSettings& o) const;
+    bool operator==(const ViewDenoiseSettings&) const = default;
 };
 
 struct DenoiseJob {
@@ -53,8 +53,6 @@ std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs
 
 class DenoiseWorker {
 public:
-    static constexpr int kAovSpp = 8;  ///< jittered samples per pixel of the guides
-
     /// `worker_nice` > 0 lowers the thread's priority (Linux nice), like the render workers.
     explicit DenoiseWorker(int worker_nice = 0);
     ~DenoiseWorker();

@@ -26,6 +26,7 @@
 #include "engine/scene_desc.h"
 #include "renderer/session/film.h"
 #include "renderer/integrator/integrator.h"
+#include "renderer/session/render_session.h"
 #include "renderer/scene/render_scene.h"
 #include "ui/denoise_worker.h"
 
@@ -45,7 +46,7 @@ struct ViewRenderSettings {
     uint64_t seed = 0;
     int preview_divisor = 8;      ///< the first preview renders at 1/N resolution, then 1/(N/4)...
     uint64_t preview_spp = 2;     ///< samples per pixel of the first preview
-    bool operator==(const ViewRenderSettings& o) const;
+    bool operator==(const ViewRenderSettings&) const = default;
 };
 
 /// The image on screen: the newest completed pass of the current (or last) render.
@@ -58,9 +59,6 @@ struct DisplayImage {
     bool denoised = false;        ///< the denoised snapshot of the accumulated image
 };
 
-/// Why the last full-resolution render stopped.
-enum class StopReason { None, SppLimit, TimeLimit, NoiseTarget, Paused };
-const char* stop_reason_name(StopReason r);
 
 /// One point of the noise history: after a completed full-resolution pass.
 struct NoiseSample {
@@ -80,9 +78,9 @@ struct RenderStats {
     double last_bake_seconds = 0.0;
     bool baking = false;
     bool rendering = false;        ///< a session is running
-    bool finished = false;         ///< reached its spp or time limit
+    bool finished = false;         ///< reached a limit (stop_reason says which)
     bool paused = false;
-    StopReason stop_reason = StopReason::None;
+    StopReason stop_reason = StopReason::None;  ///< why the last full-resolution render stopped
     int width = 0, height = 0;     ///< full-resolution size
     uint64_t restarts = 0;         ///< renders started from zero (continuing one is not a restart)
     uint64_t continues = 0;        ///< renders continued from the accumulated image
@@ -144,6 +142,7 @@ private:
         uint64_t content = 0;  ///< bumped on changes of what the image shows (not limits, pause)
     };
 
+    class Worker;  ///< the worker thread's state machine (ui/render_worker.h)
     void post(const std::function<void(Request&)>& change, bool content = true);
     void worker_loop();
 

@@ -27,7 +27,6 @@ namespace ptcr::cli {
 namespace {
 using clock_type = std::chrono::steady_clock;
 constexpr int kUnlimitedBounces = 1000;  // Russian roulette ends paths long before this
-constexpr int kAovSpp = 4;
 
 std::string sanitize(const std::string& s) {
     std::string o;
@@ -230,7 +229,7 @@ int run_converge(const ConvergeOptions& o) {
             p.estimated_relmse = estimate_noise(snap).relmse;
             std::vector<float> img = snap.rgb;
             if (c.denoise) {
-                AovImages aov = render_aovs(*scene, su.camera, kAovSpp, o.seed, o.threads);
+                AovImages aov = render_aovs(*scene, su.camera, kAovGuideSpp, o.seed, o.threads);
                 DenoiseSettings ds;
                 ds.median = c.median;
                 img = denoise(snap, aov, ds);

@@ -22,12 +22,11 @@ namespace ptcr::cli {
 namespace {
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 64ll * 1024 * 1024;
-constexpr int kAovSpp = 16;
 
 // Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image.
 std::optional<std::string> write_aov_images(const RenderScene& scene, const Camera& camera,
                                             const std::string& output, uint64_t seed, int threads) {
-    AovImages a = render_aovs(scene, camera, kAovSpp, seed, threads);
+    AovImages a = render_aovs(scene, camera, kAovGuideSpp, seed, threads);
     std::filesystem::path base(output);
     base.replace_extension();
     auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {
@@ -100,7 +99,7 @@ std::optional<std::string> denoise_output(const RenderScene& scene, const Camera
     std::filesystem::path raw(output);
     raw.replace_extension(".raw.exr");
     if (auto err = write_image(raw.string(), img)) return raw.string() + ": " + *err;
-    AovImages aov = render_aovs(scene, camera, kAovSpp, o.seed, o.threads);
+    AovImages aov = render_aovs(scene, camera, kAovGuideSpp, o.seed, o.threads);
     DenoiseSettings ds;
     ds.iterations = o.denoise_iterations;
     ds.median = static_cast<float>(o.denoise_median);

@@ -43,6 +43,11 @@ struct AovImages {
     std::vector<float> coverage;  ///< fraction of samples that hit a surface
 };
 
+/// Jittered samples per pixel of the AOVs that guide the denoiser: the one count that
+/// `ptcr render --denoise` and `--aov`, `ptcr converge` and the viewer all use, so that every
+/// one of them filters with the same guides.
+inline constexpr int kAovGuideSpp = 8;
+
 AovImages render_aovs(const RenderScene& scene, const Camera& camera, int spp, uint64_t seed = 0,
                       int threads = 0);
 

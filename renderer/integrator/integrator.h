@@ -39,6 +39,7 @@ struct IntegratorSettings {
     /// Use the kernel that handles every effect even when the scene lacks some (to measure
     /// what specialization saves; bench/kernel_bench.cpp).
     bool all_effects_kernel = false;
+    bool operator==(const IntegratorSettings&) const = default;
 };
 
 /// Per-thread counters, summed after a pass.

@@ -18,6 +18,7 @@ struct DenoiseSettings {
     float strength = 1.0f;        ///< 0: input unchanged, 1: fully filtered (linear blend)
     float median = 0.0f;          ///< blend of the 3x3 median applied first (0: off, 1: full)
     bool demodulate = true;       ///< filter irradiance (colour / albedo), then multiply back
+    bool operator==(const DenoiseSettings&) const = default;
 };
 
 /// The denoised image (RGB floats, rows top first) of a snapshot guided by its AOVs (same size).

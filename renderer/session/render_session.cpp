@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ptcr {
 
@@ -56,6 +57,24 @@ FilmSnapshot RenderSession::snapshot() const {
     return published_;
 }
 
+const char* stop_reason_name(StopReason r) {
+    switch (r) {
+    case StopReason::None: return "none";
+    case StopReason::SppLimit: return "spp limit";
+    case StopReason::TimeLimit: return "time limit";
+    case StopReason::NoiseTarget: return "noise target";
+    case StopReason::Paused: return "paused";
+    }
+    return "none";
+}
+
+StopReason limit_reached(const RenderLimits& limits, uint64_t spp, double seconds, double noise) {
+    if (limits.noise > 0.0 && noise <= limits.noise) return StopReason::NoiseTarget;
+    if (limits.spp > 0 && spp >= limits.spp) return StopReason::SppLimit;
+    if (limits.seconds > 0.0 && seconds >= limits.seconds) return StopReason::TimeLimit;
+    return StopReason::None;
+}
+
 RenderProgress RenderSession::progress() const {
     RenderProgress p;
     p.spp_done = spp_done_.load();
@@ -64,6 +83,7 @@ RenderProgress RenderSession::progress() const {
     p.rays = rays_.load();
     p.invalid_samples = invalid_.load();
     p.finished = finished_.load();
+    p.stop_reason = stop_reason_.load();
     p.cancelled = cancel_.load() && !p.finished;
     if (running_.load())
         p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
@@ -97,10 +117,13 @@ void RenderSession::render_loop() {
     double seconds_per_spp = 0.0;
     const uint64_t target = settings_.spp;
     const double time_limit = settings_.time_limit;
+    const RenderLimits limits{target, time_limit, settings_.noise_target};
+    double noise = std::numeric_limits<double>::infinity();  // of the film after the last pass, when a noise target asks for it
+    StopReason why = StopReason::None;
     while (!cancel_.load()) {
-        if (target > 0 && done >= target) break;
         double elapsed = std::chrono::duration<double>(clock::now() - t_start_).count();
-        if (time_limit > 0.0 && elapsed >= time_limit) break;
+        why = limit_reached(limits, done, elapsed, noise);
+        if (why != StopReason::None) break;
         uint64_t n = pass_spp;
         if (target > 0) n = std::min(n, target - done);
         // Size the pass to end near the time limit, from the measured cost per sample.
@@ -129,9 +152,10 @@ void RenderSession::render_loop() {
         pass_spp = std::min<uint64_t>(2 * pass_spp, settings_.max_pass_spp);
         if (settings_.noise_target > 0.0) {
             FilmSnapshot snap = snapshot();
-            if (snap.min_spp >= 4 && estimate_noise(snap).rel_noise <= settings_.noise_target) break;
+            if (snap.min_spp >= 4) noise = estimate_noise(snap).rel_noise;
         }
     }
+    stop_reason_ = cancel_.load() ? StopReason::None : why;
     finished_ = !cancel_.load();
     seconds_ = std::chrono::duration<double>(clock::now() - t_start_).count();
     running_ = false;

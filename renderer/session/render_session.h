@@ -42,6 +42,22 @@ struct InvalidSample {
     uint64_t sample;
 };
 
+/// Why a render stopped: the limit it reached, or the viewer's pause (Paused is never reported
+/// by a session; a cancelled session reports None).
+enum class StopReason { None, SppLimit, TimeLimit, NoiseTarget, Paused };
+const char* stop_reason_name(StopReason r);
+
+/// The limits of an accumulation; 0 turns a limit off.
+struct RenderLimits {
+    uint64_t spp = 0;      ///< samples per pixel
+    double seconds = 0.0;  ///< rendering time
+    double noise = 0.0;    ///< relative noise (estimate_noise().rel_noise, renderer/session/error_metrics.h)
+};
+/// Which limit an accumulation of `spp` samples per pixel, `seconds` of rendering and relative
+/// noise `noise` (+infinity while unknown: before 4 samples per pixel) has reached, checked in
+/// the order noise, spp, time. The one definition the session and the viewer both use.
+StopReason limit_reached(const RenderLimits& limits, uint64_t spp, double seconds, double noise);
+
 struct RenderProgress {
     uint64_t spp_done = 0;        ///< samples per pixel completed by every pixel
     uint64_t passes = 0;
@@ -49,8 +65,9 @@ struct RenderProgress {
     uint64_t rays = 0;
     uint64_t invalid_samples = 0;
     double seconds = 0.0;
-    bool finished = false;        ///< reached its spp or time limit
+    bool finished = false;        ///< reached a limit (stop_reason says which)
     bool cancelled = false;
+    StopReason stop_reason = StopReason::None;  ///< the limit it reached, once finished
 };
 
 class RenderSession {
@@ -100,6 +117,7 @@ private:
     std::atomic<bool> running_{false};
     std::atomic<uint64_t> pixel_samples_{0}, rays_{0}, invalid_{0}, passes_{0}, spp_done_{0};
     std::atomic<bool> finished_{false};
+    std::atomic<StopReason> stop_reason_{StopReason::None};
     std::chrono::steady_clock::time_point t_start_;
     std::atomic<double> seconds_{0.0};
 

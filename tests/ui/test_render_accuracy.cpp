@@ -181,7 +181,7 @@ TEST_CASE("Denoise settings change the shown image without restarting the render
     CHECK(rc.stats().aov_seconds > 0.0);
     CHECK(a.film->rgb != raw->rgb);
     CHECK(a.film->rgb == denoise(*raw, render_aovs(*rc.baked_scene(), Camera(make_cornell_box().cameras.front(), 48, 32),
-                                                   DenoiseWorker::kAovSpp, s.seed, s.threads),
+                                                   kAovGuideSpp, s.seed, s.threads),
                                  d.params));
 
     d.params.strength = 0.5f;

@@ -11,6 +11,7 @@
 #include "ui/camera_controller.h"
 #include "renderer/session/error_metrics.h"
 #include "ui/render_controller.h"
+#include "ui/scene_version.h"
 #include "controller_test_util.h"
 
 using namespace ptcr;
@@ -191,4 +192,16 @@ TEST_CASE("Relative standard error of a film follows the per-pixel variance", "[
     CHECK(relative_standard_error(f) == Approx(std::sqrt(0.04 / (0.25 + kRelMseEpsilon) / 4.0)).epsilon(1e-5));
     f.variance.assign(4, 0.0f);
     CHECK(relative_standard_error(f) == 0.0);
+}
+
+TEST_CASE("Scene versions of different documents never collide and decode to what built them", "[viewer]") {
+    const ui::SceneVersion a{3, 17}, b{4, 17}, c{3, 18};
+    CHECK(a.key() != b.key());
+    CHECK(a.key() != c.key());
+    CHECK(ui::SceneVersion::from_key(a.key()) == a);
+    CHECK(ui::SceneVersion::from_key(b.key()).generation == 4);
+    // The largest edit version a document can have still decodes to its own document.
+    const ui::SceneVersion last{5, ui::SceneVersion::kEditMask};
+    CHECK(ui::SceneVersion::from_key(last.key()) == last);
+    CHECK(last.key() < ui::SceneVersion{6, 0}.key());
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <limits>
 #include <thread>
 
 #include "engine/builtin_scenes.h"
@@ -239,6 +240,57 @@ TEST_CASE("A render session cancels promptly and publishes only whole passes", "
     FilmSnapshot end = session.snapshot();
     REQUIRE(end.passes == p.passes);
     if (mid.width) REQUIRE(mid.passes <= end.passes);
+}
+
+TEST_CASE("A session says which limit stopped it; limit_reached checks noise, then spp, then time", "[render][session]") {
+    const double inf = std::numeric_limits<double>::infinity();
+    // The order and the meaning of 0 (off) and of an unknown noise (+inf).
+    CHECK(limit_reached({8, 2.0, 0.05}, 8, 3.0, 0.01) == StopReason::NoiseTarget);
+    CHECK(limit_reached({8, 2.0, 0.05}, 8, 3.0, 0.10) == StopReason::SppLimit);
+    CHECK(limit_reached({8, 2.0, 0.05}, 7, 3.0, inf) == StopReason::TimeLimit);
+    CHECK(limit_reached({8, 2.0, 0.05}, 7, 1.0, 0.06) == StopReason::None);
+    CHECK(limit_reached({0, 0.0, 0.0}, 1u << 30, 1e9, 0.0) == StopReason::None);
+
+    SceneDesc desc = make_cornell_box();
+    auto scene = test::bake_clean(desc);
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 6;
+    Camera cam(desc.cameras[0], rs.width, rs.height);
+    {
+        RenderSession s(scene, cam, rs);
+        s.run();
+        CHECK(s.progress().finished);
+        CHECK(s.progress().stop_reason == StopReason::SppLimit);
+        CHECK(s.snapshot().min_spp == 6);
+    }
+    {
+        RenderSettings t = rs;
+        t.spp = 0;
+        t.time_limit = 0.05;
+        RenderSession s(scene, cam, t);
+        s.run();
+        CHECK(s.progress().stop_reason == StopReason::TimeLimit);
+    }
+    {
+        RenderSettings n = rs;
+        n.spp = 0;
+        n.noise_target = 1e6;  // met as soon as it can be measured: after 4 samples per pixel
+        RenderSession s(scene, cam, n);
+        s.run();
+        CHECK(s.progress().stop_reason == StopReason::NoiseTarget);
+        CHECK(s.snapshot().min_spp >= 4);
+    }
+    {
+        RenderSettings u = rs;
+        u.spp = 0;
+        RenderSession s(scene, cam, u);
+        s.start();
+        s.cancel();
+        s.wait();
+        CHECK_FALSE(s.progress().finished);
+        CHECK(s.progress().stop_reason == StopReason::None);
+    }
 }
 
 TEST_CASE("A session continuing a stopped session's film gives the uninterrupted image", "[render][session]") {
