@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "engine/editor/material_slots.h"
+#include "engine/material_slots.h"
 #include "engine/loaders/native_scene.h"
 
 namespace ptcr {

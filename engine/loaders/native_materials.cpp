@@ -40,7 +40,7 @@ MaterialDesc read_material(Reader& rd, const json& o, const std::string& p, size
         for (const auto& f : kMatFloats) k.push_back(f.key);
         for (const auto& f : kMatVec3s) k.push_back(f.key);
         for (const auto& f : kMatBools) k.push_back(f.key);
-        for (const auto& f : kMatSlots) k.push_back(f.key);
+        for (const TextureSlotInfo& f : kTextureSlots) k.push_back(f.key);
         return k;
     }();
     rd.check_keys(o, p, known_list);
@@ -48,7 +48,7 @@ MaterialDesc read_material(Reader& rd, const json& o, const std::string& p, size
     for (const auto& f : kMatFloats) rd.get(o, p, f.key, m.*f.field);
     for (const auto& f : kMatVec3s) rd.get_vec(o, p, f.key, m.*f.field);
     for (const auto& f : kMatBools) rd.get(o, p, f.key, m.*f.field);
-    for (const auto& f : kMatSlots) read_slot(rd, o, p, f.key, m.*f.field, textures);
+    for (const TextureSlotInfo& f : kTextureSlots) read_slot(rd, o, p, f.key, m.*f.member, textures);
     int mode = static_cast<int>(m.alpha_mode);
     rd.get_enum(o, p, "alpha_mode", mode, kAlphaModes);
     m.alpha_mode = static_cast<AlphaMode>(mode);

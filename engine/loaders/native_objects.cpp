@@ -76,7 +76,7 @@ void merge_scene(SceneDesc& dst, SceneDesc src) {
         dst.textures.push_back(std::move(t));
     }
     for (MaterialDesc& m : src.materials) {
-        for (const auto& f : kMatSlots) (m.*f.field).texture = shift((m.*f.field).texture, tex0);
+        for (const TextureSlotInfo& f : kTextureSlots) (m.*f.member).texture = shift((m.*f.member).texture, tex0);
         dst.materials.push_back(std::move(m));
     }
     dst.meshes.append(std::move(src.meshes));

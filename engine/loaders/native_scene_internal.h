@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/loaders/native_json.h"
+#include "engine/material_slots.h"
 #include "engine/scene_desc.h"
 
 namespace ptcr::native {
@@ -25,7 +26,6 @@ inline constexpr int kVersion = 1;
 struct MatFloat { const char* key; float MaterialDesc::*field; };
 struct MatVec3 { const char* key; Vec3 MaterialDesc::*field; };
 struct MatBool { const char* key; bool MaterialDesc::*field; };
-struct MatSlot { const char* key; TextureSlot MaterialDesc::*field; };
 
 inline constexpr MatFloat kMatFloats[] = {
     {"alpha", &MaterialDesc::alpha},
@@ -55,22 +55,6 @@ inline constexpr MatBool kMatBools[] = {
     {"cosine_emission", &MaterialDesc::cosine_emission},
     {"double_sided", &MaterialDesc::double_sided},
     {"unlit", &MaterialDesc::unlit},
-};
-inline constexpr MatSlot kMatSlots[] = {
-    {"base_color_texture", &MaterialDesc::base_color_texture},
-    {"metallic_roughness_texture", &MaterialDesc::metallic_roughness_texture},
-    {"normal_texture", &MaterialDesc::normal_texture},
-    {"occlusion_texture", &MaterialDesc::occlusion_texture},
-    {"emissive_texture", &MaterialDesc::emissive_texture},
-    {"specular_texture", &MaterialDesc::specular_texture},
-    {"specular_color_texture", &MaterialDesc::specular_color_texture},
-    {"transmission_texture", &MaterialDesc::transmission_texture},
-    {"thickness_texture", &MaterialDesc::thickness_texture},
-    {"clearcoat_texture", &MaterialDesc::clearcoat_texture},
-    {"clearcoat_roughness_texture", &MaterialDesc::clearcoat_roughness_texture},
-    {"clearcoat_normal_texture", &MaterialDesc::clearcoat_normal_texture},
-    {"sheen_color_texture", &MaterialDesc::sheen_color_texture},
-    {"sheen_roughness_texture", &MaterialDesc::sheen_roughness_texture},
 };
 
 inline constexpr const char* kAlphaModes[] = {"opaque", "mask", "blend"};

@@ -81,8 +81,8 @@ ojson write_material(const MaterialDesc& m) {
         m.attenuation_distance == kInfinity ? ojson("infinity") : fnum(m.attenuation_distance);
     // Only the slots in use (or with non-default settings): most materials have none.
     const TextureSlot def;
-    for (const auto& f : kMatSlots) {
-        const TextureSlot& s = m.*f.field;
+    for (const TextureSlotInfo& f : kTextureSlots) {
+        const TextureSlot& s = m.*f.member;
         if (s.present() || s.texcoord != def.texcoord || s.scale != def.scale ||
             s.transform.offset != def.transform.offset ||
             s.transform.rotation != def.transform.rotation ||

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/material_slots.h"
 #include "renderer/materials/material.h"
 #include "renderer/scene/render_scene.h"
 
@@ -44,20 +45,15 @@ Material bake_material(const MaterialDesc& in, size_t n_textures, const FileLoc&
     val(m.sheen_roughness, 0.0f, 1.0f, 0.0f);
     val(m.alpha_cutoff, 0.0f, 1.0f, 0.5f);
     if (clamped) diag.warning(loc, "material '" + in.name + "': out-of-range or non-finite values clamped");
-    TextureSlot* slots[] = {&m.base_color_texture, &m.metallic_roughness_texture, &m.normal_texture,
-                            &m.occlusion_texture, &m.emissive_texture, &m.specular_texture,
-                            &m.specular_color_texture, &m.transmission_texture, &m.thickness_texture,
-                            &m.clearcoat_texture, &m.clearcoat_roughness_texture,
-                            &m.clearcoat_normal_texture, &m.sheen_color_texture, &m.sheen_roughness_texture};
     bool textured = false;
-    for (TextureSlot* t : slots) {
-        if (t->texture >= 0 && static_cast<size_t>(t->texture) >= n_textures) {
+    for_each_texture_slot(m, [&](const TextureSlotInfo&, TextureSlot& t) {
+        if (t.texture >= 0 && static_cast<size_t>(t.texture) >= n_textures) {
             diag.warning(loc, "material '" + in.name + "': texture index out of range, ignored");
-            t->texture = -1;
+            t.texture = -1;
         }
-        if (t->texcoord != 0 && t->texcoord != 1) t->texcoord = 0;
-        textured |= t->present();
-    }
+        if (t.texcoord != 0 && t.texcoord != 1) t.texcoord = 0;
+        textured |= t.present();
+    });
     if (textured) effects.add(Effect::Textures);
     if (m.normal_texture.present()) effects.add(Effect::NormalMaps);
     if (m.alpha_mode != AlphaMode::Opaque && (m.alpha < 1.0f || m.base_color_texture.present())) {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/editor/material_slots.h"
+#include "engine/material_slots.h"
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
 

@@ -8,7 +8,7 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/editor/document.h"
-#include "engine/editor/material_slots.h"
+#include "engine/material_slots.h"
 #include "engine/loaders/native_scene.h"
 #include "test_editor_fingerprint.h"
 #include "test_editor_util.h"

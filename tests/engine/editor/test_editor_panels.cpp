@@ -12,7 +12,7 @@
 
 #include "engine/builtin_scenes.h"
 #include "engine/editor/document.h"
-#include "engine/editor/material_slots.h"
+#include "engine/material_slots.h"
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
 
