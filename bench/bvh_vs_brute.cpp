@@ -1,5 +1,6 @@
 // What the BVH buys: closest-hit rays per second with the BVH and with a brute-force loop over
-// every primitive, for meshes of 16 to 16384 triangles (the thesis's Table 3.3 sweep).
+// every primitive, for meshes of 16 to 16384 triangles (PTCR 2.0's BVH-against-brute-force sweep,
+// docs/history.md#measurements).
 #include <chrono>
 #include <cstdio>
 

@@ -31,6 +31,11 @@ add_library(ptcr_engine STATIC
   loaders/native_objects.cpp
   loaders/native_writer.cpp
   loaders/scn_loader.cpp
+  loaders/scn_materials.cpp
+  loaders/scn_objects.cpp
+  loaders/scn_settings.cpp
+  loaders/scn_tokenizer.cpp
+  loaders/text_util.cpp
 )
 target_include_directories(ptcr_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ptcr_engine PUBLIC glm::glm ptcr_options

@@ -446,7 +446,8 @@ void bench_scene(const std::string& name, const SceneDesc& desc, const BenchOpti
     }
 }
 
-// The thesis's Table 3.3: a square of 16..16384 triangles, BVH against brute force.
+// PTCR 2.0's BVH-against-brute-force experiment (docs/history.md#measurements): a square of
+// 16..16384 triangles.
 void sweep(const BenchOptions& opt, nlohmann::json& records) {
     std::printf("\nBVH vs brute force (square of k triangles, rays from above, one thread, Mrays per CPU-second)\n");
     std::printf("  %8s %12s %12s %12s %9s\n", "tris", "simd", "binary", "brute", "simd/brute");

@@ -7,8 +7,12 @@
 #include <vector>
 
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr::obj {
+
+using text::join;
+using text::plural;
 
 size_t report_parser_warnings(const std::string& warn, const std::string& path,
                               Diagnostics& diag) {

@@ -1,7 +1,8 @@
 #pragma once
 // Internals of the OBJ + MTL importer (engine/loaders/obj_loader.h), shared by obj_loader.cpp
-// (parsing through tinyobjloader, objects per material), obj_text.cpp (file bytes,
-// lines, string helpers), obj_scan.cpp (the pre-scan and repair of the OBJ text), obj_mtl.cpp
+// (parsing through tinyobjloader, objects per material), obj_text.cpp (tinyobjloader's
+// stream source and message lines; the generic text helpers are engine/loaders/text_util.h),
+// obj_scan.cpp (the pre-scan and repair of the OBJ text), obj_mtl.cpp
 // (MTL files), obj_mesh.cpp (attribute checks, vertex welding, generated normals),
 // obj_textures.cpp (images, packed images, textures), obj_material.cpp (the MTL -> PBR
 // mapping) and obj_diagnostics.cpp (summaries of what was skipped or repaired). Not part of the

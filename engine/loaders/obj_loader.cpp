@@ -29,10 +29,13 @@
 #include <vector>
 
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr {
 
 using namespace obj;
+using text::FileText;
+using text::plural;
 namespace fs = std::filesystem;
 
 LoadResult load_obj(const std::string& path) {

@@ -4,10 +4,13 @@
 #include <system_error>
 
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr::obj {
 
 namespace fs = std::filesystem;
+using text::join;
+using text::lower;
 
 namespace {
 

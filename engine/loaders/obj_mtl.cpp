@@ -7,10 +7,17 @@
 #include <system_error>
 
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr::obj {
 
 namespace fs = std::filesystem;
+using text::for_each_line;
+using text::is_blank;
+using text::locate_file;
+using text::read_whole_file;
+using text::skip_blanks;
+using text::trimmed;
 
 std::vector<MtlInfo> scan_mtl(const std::string& text, const std::string& file) {
     std::vector<MtlInfo> blocks(1);

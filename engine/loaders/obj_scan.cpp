@@ -4,8 +4,13 @@
 #include <cstring>
 
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr::obj {
+
+using text::for_each_line;
+using text::is_blank;
+using text::skip_blanks;
 
 namespace {
 

@@ -5,10 +5,12 @@
 
 #include "engine/image.h"
 #include "engine/loaders/obj_internal.h"
+#include "engine/loaders/text_util.h"
 
 namespace ptcr::obj {
 
 namespace fs = std::filesystem;
+using text::locate_file;
 
 namespace {
 

@@ -1,7 +1,8 @@
 #pragma once
-// PTCR 2.0 `.scn` scene import (the seed's text format: objects, materials, params) into a
-// SceneDesc, plus its binary `.msh` triangle meshes. See docs: seed inventory sections 1, 2,
-// 4, 5, 10.1. Loading never throws and never exits; problems come back as diagnostics.
+// PTCR 2.0 `.scn` scene import (the thesis program's text format: objects, materials, params)
+// into a SceneDesc, plus its binary `.msh` triangle meshes. The format and how its values map
+// to ours: docs/history.md#the-scn-format. Loading never throws and never exits; problems come
+// back as diagnostics.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -24,7 +25,8 @@ LoadResult load_scn(const std::string& path);
 /// Reads a PTCR 2.0 `.msh` file: uint32 nverts, uint32 nfaces, float32[3] * nverts,
 /// uint32[3] * nfaces, little-endian. Checks the header against the file size and every index
 /// against nverts; returns nothing (with an error in `diag`) on any problem. The mesh gets
-/// area-weighted smooth vertex normals, as PTCR 2.0 computed them (SMOOTH_SHADING).
+/// area-weighted smooth vertex normals, as PTCR 2.0 computed them
+/// (docs/history.md#meshes-and-the-msh-format).
 std::optional<MeshDesc> load_msh(const std::string& path, Diagnostics& diag);
 
 }  // namespace ptcr

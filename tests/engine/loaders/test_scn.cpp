@@ -1,6 +1,6 @@
-// Tests for the PTCR 2.0 `.scn` importer (engine/loaders/scn_loader.cpp). The scenes in
-// tests/data/scn/ are hand-written from the seed inventory's grammar (§10.1); binary `.msh`
-// edge cases are written by the tests into their own temporary directory.
+// Tests for the PTCR 2.0 `.scn` importer (engine/loaders/scn_loader.h). The scenes in
+// tests/data/scn/ are hand-written from PTCR 2.0's grammar (docs/history.md#the-scn-format);
+// binary `.msh` edge cases are written by the tests into their own temporary directory.
 #include <unistd.h>
 
 #include <atomic>
