@@ -19,20 +19,20 @@ namespace {
 
 float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
 
-// Any image as linear RGB floats: 8-bit files are decoded from sRGB.
-std::optional<ImageRgbF> load_linear(const std::string& path) {
-    if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") return read_exr(path);
+// Any image as linear RGB floats (the one reader, engine/image.h): 8-bit files are decoded from
+// sRGB, as a screenshot is compared by its radiance.
+std::optional<Image> load_linear(const std::string& path) {
     ImageLoadResult r = load_image_file(path);
     if (!r.image) {
         std::fprintf(stderr, "error: %s: %s\n", path.c_str(), r.error.c_str());
         return std::nullopt;
     }
     const Image& im = *r.image;
-    ImageRgbF out{im.width, im.height, std::vector<float>(static_cast<size_t>(im.width) * im.height * 3)};
-    for (size_t i = 0; i < out.rgb.size() / 3; ++i)
+    Image out = Image::rgb(im.width, im.height, std::vector<float>(static_cast<size_t>(im.width) * im.height * 3));
+    for (size_t i = 0; i < out.f32.size() / 3; ++i)
         for (size_t c = 0; c < 3; ++c) {
             size_t src = i * static_cast<size_t>(im.channels) + std::min<size_t>(c, static_cast<size_t>(im.channels) - 1);
-            out.rgb[3 * i + c] = im.is_float() ? im.f32[src] : srgb_to_linear(im.u8[src] / 255.0f);
+            out.f32[3 * i + c] = im.is_float() ? im.f32[src] : srgb_to_linear(im.u8[src] / 255.0f);
         }
     return out;
 }
@@ -55,11 +55,11 @@ int main(int argc, char** argv) {
         return 1;
     }
     double mr[3] = {0, 0, 0}, mo[3] = {0, 0, 0}, se = 0;
-    const size_t n = ref->rgb.size() / 3;
+    const size_t n = ref->f32.size() / 3;
     for (size_t i = 0; i < n; ++i)
         for (size_t c = 0; c < 3; ++c) {
-            double a = std::clamp(static_cast<double>(ref->rgb[3 * i + c]), 0.0, 1.0);
-            double b = std::clamp(static_cast<double>(ours->rgb[3 * i + c]), 0.0, 1.0);
+            double a = std::clamp(static_cast<double>(ref->f32[3 * i + c]), 0.0, 1.0);
+            double b = std::clamp(static_cast<double>(ours->f32[3 * i + c]), 0.0, 1.0);
             mr[c] += a;
             mo[c] += b;
             se += (a - b) * (a - b);
@@ -72,13 +72,13 @@ int main(int argc, char** argv) {
     }
     std::printf("RMSE (linear, clamped) %.4f over %zu pixels\n", std::sqrt(se / static_cast<double>(3 * n)), n);
     if (!side.empty()) {
-        ImageRgbF sbs{2 * ref->width, ref->height, std::vector<float>(static_cast<size_t>(2 * ref->width) * ref->height * 3)};
+        Image sbs = Image::rgb(2 * ref->width, ref->height, std::vector<float>(static_cast<size_t>(2 * ref->width) * ref->height * 3));
         for (int y = 0; y < ref->height; ++y)
             for (int x = 0; x < ref->width; ++x)
                 for (int c = 0; c < 3; ++c) {
                     size_t src = 3 * (static_cast<size_t>(y) * ref->width + x) + c;
-                    sbs.rgb[3 * (static_cast<size_t>(y) * sbs.width + x) + c] = ref->rgb[src];
-                    sbs.rgb[3 * (static_cast<size_t>(y) * sbs.width + x + ref->width) + c] = ours->rgb[src];
+                    sbs.f32[3 * (static_cast<size_t>(y) * sbs.width + x) + c] = ref->f32[src];
+                    sbs.f32[3 * (static_cast<size_t>(y) * sbs.width + x + ref->width) + c] = ours->f32[src];
                 }
         DisplaySettings plain;
         plain.tonemap = ToneMap::None;

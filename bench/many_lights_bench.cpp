@@ -123,9 +123,9 @@ void bench(const SceneDesc& desc, int size, uint64_t spp, uint64_t ref_spp) {
                 rel_mse(eq[0].snap, ref.snap) / rel_mse(eq[1].snap, ref.snap));
     if (const char* dir = std::getenv("PTCR_BENCH_DUMP")) {  // images to look at
         const std::string base = std::string(dir) + "/" + desc.name;
-        write_image(base + "-ref.png", ImageRgbF{size, size, ref.snap.rgb});
-        write_image(base + "-power.png", ImageRgbF{size, size, eq[0].snap.rgb});
-        write_image(base + "-tree.png", ImageRgbF{size, size, eq[1].snap.rgb});
+        write_image(base + "-ref.png", Image::rgb(size, size, ref.snap.rgb));
+        write_image(base + "-power.png", Image::rgb(size, size, eq[0].snap.rgb));
+        write_image(base + "-tree.png", Image::rgb(size, size, eq[1].snap.rgb));
     }
     // Equal time: the power sampler gets the samples it can take in the tree's time.
     const double per_spp = eq[0].seconds / double(spp);

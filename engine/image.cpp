@@ -1,10 +1,14 @@
-// Image loading: stb_image for the 8-bit formats and Radiance HDR, tinyexr for OpenEXR. Every
-// path reads the header first and refuses absurd sizes before anything is allocated.
+// Image loading: stb_image for the 8-bit formats and Radiance HDR, tinyexr for OpenEXR, and a
+// reader of our own for PFM. Every path reads the header first and refuses absurd sizes before
+// anything is allocated.
 #include "engine/image.h"
 
 #include <stb_image.h>
 #include <tinyexr.h>
 
+#include <algorithm>
+#include <bit>
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -197,6 +201,53 @@ std::string check_hdr_stream(const uint8_t* data, size_t size, int64_t width, in
     return {};
 }
 
+bool is_pfm(const uint8_t* data, size_t size) {
+    return size >= 3 && data[0] == 'P' && (data[1] == 'F' || data[1] == 'f') &&
+           (data[2] == '\n' || data[2] == ' ' || data[2] == '\r' || data[2] == '\t');
+}
+
+/// PFM: "PF" (RGB) or "Pf" (grey), width, height, a scale whose sign gives the byte order
+/// (negative: little-endian), one whitespace byte, then rows bottom first.
+ImageLoadResult load_pfm(const uint8_t* data, size_t size, const std::string& name) {
+    size_t at = 2;
+    auto token = [&]() -> std::string {
+        while (at < size && std::isspace(data[at])) ++at;
+        std::string t;
+        while (at < size && !std::isspace(data[at]) && t.size() < 32) t += static_cast<char>(data[at++]);
+        return t;
+    };
+    const std::string ws = token(), hs = token(), ss = token();
+    char* end = nullptr;
+    const long long w = std::strtoll(ws.c_str(), &end, 10);
+    const bool w_ok = !ws.empty() && *end == '\0';
+    const long long h = std::strtoll(hs.c_str(), &end, 10);
+    const bool h_ok = !hs.empty() && *end == '\0';
+    const double scale = std::strtod(ss.c_str(), &end);
+    if (!w_ok || !h_ok || ss.empty() || *end != '\0' || !(scale == scale) || at >= size)
+        return fail(name, "cannot decode image (PFM: bad header)");
+    if (std::string why = check_dimensions(w, h); !why.empty()) return fail(name, why);
+    ++at;  // the single whitespace byte after the scale
+    const int comps = data[1] == 'F' ? 3 : 1;
+    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h) * static_cast<size_t>(comps);
+    if (size - at < n * sizeof(float)) return fail(name, "cannot decode image (PFM: truncated pixel data)");
+    Image img;
+    img.name = name;
+    img.width = static_cast<int>(w);
+    img.height = static_cast<int>(h);
+    img.channels = comps;
+    img.f32.resize(n);
+    const bool file_le = scale < 0;
+    const size_t row = static_cast<size_t>(w) * static_cast<size_t>(comps);
+    for (size_t y = 0; y < static_cast<size_t>(h); ++y) {
+        // Rows are stored bottom first.
+        std::memcpy(&img.f32[(static_cast<size_t>(h) - 1 - y) * row], data + at + y * row * sizeof(float),
+                    row * sizeof(float));
+    }
+    if (file_le != (std::endian::native == std::endian::little))
+        for (float& v : img.f32) v = std::bit_cast<float>(__builtin_bswap32(std::bit_cast<uint32_t>(v)));
+    return {std::move(img), {}};
+}
+
 ImageLoadResult load_stb(const uint8_t* data, size_t size, const std::string& name) {
     const int len = static_cast<int>(size);  // the caller checked size <= INT_MAX
     const std::string format = sniff_format(data, size);
@@ -286,10 +337,41 @@ ImageLoadResult load_image_memory(const uint8_t* data, size_t size, const std::s
         return fail(name, "cannot decode image (more than 2 GiB of data)");
     try {
         if (is_exr(data, size)) return load_exr(data, size, name);
+        if (is_pfm(data, size)) return load_pfm(data, size, name);
         return load_stb(data, size, name);
     } catch (const std::exception& e) {  // std::bad_alloc from the copies: never throw
         return fail(name, std::string("cannot decode image (") + e.what() + ")");
     }
+}
+
+ImageLoadResult load_image_rgb(const std::string& path) {
+    ImageLoadResult r = load_image_file(path);
+    if (r.image) r.image = to_rgb_float(*r.image);
+    return r;
+}
+
+Image Image::rgb(int width, int height, std::vector<float> rgb) {
+    Image img;
+    img.width = width;
+    img.height = height;
+    img.channels = 3;
+    if (rgb.empty()) rgb.assign(static_cast<size_t>(std::max(0, width)) * static_cast<size_t>(std::max(0, height)) * 3, 0.0f);
+    img.f32 = std::move(rgb);
+    return img;
+}
+
+Image to_rgb_float(const Image& img) {
+    Image out = Image::rgb(img.width, img.height);
+    out.name = img.name;
+    const size_t n = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
+    const int c = img.channels;
+    if (c <= 0) return out;
+    for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const size_t src = i * static_cast<size_t>(c) + static_cast<size_t>(c >= 3 ? k : 0);
+            out.f32[3 * i + static_cast<size_t>(k)] = img.is_float() ? img.f32[src] : static_cast<float>(img.u8[src]) / 255.0f;
+        }
+    return out;
 }
 
 Image make_missing_texture_image(const std::string& name) {

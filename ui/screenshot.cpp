@@ -43,7 +43,7 @@ std::string screenshot_basename(uint64_t spp) {
 std::optional<std::string> save_render(const FilmSnapshot& film, const DisplaySettings& display,
                                        const std::string& dir, std::string* written) {
     if (film.width <= 0) return "nothing rendered yet";
-    ImageRgbF img{film.width, film.height, film.rgb};
+    Image img = Image::rgb(film.width, film.height, film.rgb);
     const std::string base = (std::filesystem::path(dir.empty() ? "." : dir) / screenshot_basename(film.min_spp)).string();
     if (auto e = write_image(base + ".png", img, display)) return base + ".png: " + *e;
     if (auto e = write_image(base + ".exr", img, display)) return base + ".exr: " + *e;

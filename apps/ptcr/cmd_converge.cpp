@@ -167,25 +167,25 @@ int run_converge(const ConvergeOptions& o) {
     std::string ref_note;
     double ref_relmse_estimate = -1;
     if (!o.reference.empty()) {
-        std::string err;
-        auto img = image_format_for(o.reference) == ImageFormat::Pfm ? read_pfm(o.reference, &err) : read_exr(o.reference, &err);
-        if (!img) {
-            std::fprintf(stderr, "error: %s: %s\n", o.reference.c_str(), err.c_str());
+        ImageLoadResult loaded = load_image_rgb(o.reference);
+        if (!loaded.image) {
+            std::fprintf(stderr, "error: %s\n", loaded.error.c_str());  // names the file
             return kExitFailure;
         }
+        Image* img = &*loaded.image;
         if (img->width != w || img->height != h) {
             std::fprintf(stderr, "error: %s: the reference is %dx%d, the renders %dx%d (use --width/--height)\n",
                          o.reference.c_str(), img->width, img->height, w, h);
             return kExitFailure;
         }
-        ref = std::move(img->rgb);
+        ref = std::move(img->f32);
         ref_note = "loaded from `" + o.reference + "`";
     } else {
         std::string name = (desc->name.empty() ? sanitize(o.scene) : sanitize(desc->name));
         std::string path = (std::filesystem::path(o.out) / ("reference-" + name + "-" + std::to_string(w) + "x" +
                             std::to_string(h) + "-" + std::to_string(ref_spp) + "spp-seed" + std::to_string(o.seed) + ".exr")).string();
-        if (auto img = read_exr(path); img && img->width == w && img->height == h) {
-            ref = std::move(img->rgb);
+        if (auto img = load_image_rgb(path).image; img && img->width == w && img->height == h) {
+            ref = std::move(img->f32);
             ref_note = std::to_string(ref_spp) + " spp, cached in `" + std::filesystem::path(path).filename().string() + "`";
         } else {
             if (!o.quiet) std::fprintf(stderr, "rendering the reference: %dx%d, %lld spp\n", w, h, ref_spp);
@@ -197,7 +197,7 @@ int run_converge(const ConvergeOptions& o) {
             FilmSnapshot snap = render_once(su, rs, &secs);
             ref_relmse_estimate = estimate_noise(snap).relmse;
             ref = snap.rgb;
-            if (auto err = write_image(path, ImageRgbF{w, h, ref})) {
+            if (auto err = write_image(path, Image::rgb(w, h, ref))) {
                 std::fprintf(stderr, "error: %s: %s\n", path.c_str(), err->c_str());
                 return kExitFailure;
             }

@@ -30,10 +30,9 @@ std::optional<std::string> write_aov_images(const RenderScene& scene, const Came
     std::filesystem::path base(output);
     base.replace_extension();
     auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {
-        ImageRgbF img{a.width, a.height, {}};
-        img.rgb.resize(static_cast<size_t>(a.width) * static_cast<size_t>(a.height) * 3);
-        for (size_t i = 0; i < img.rgb.size() / 3; ++i)
-            for (size_t c = 0; c < 3; ++c) img.rgb[3 * i + c] = data[comps == 3 ? 3 * i + c : i];
+        Image img = Image::rgb(a.width, a.height);
+        for (size_t i = 0; i < img.f32.size() / 3; ++i)
+            for (size_t c = 0; c < 3; ++c) img.f32[3 * i + c] = data[comps == 3 ? 3 * i + c : i];
         std::string path = base.string() + "." + name + ".exr";
         if (auto err = write_image(path, img, DisplaySettings{})) return path + ": " + *err;
         return std::nullopt;
@@ -95,7 +94,7 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
 namespace {
 // --denoise: the raw image goes to OUTPUT.raw.exr, the denoised one replaces it.
 std::optional<std::string> denoise_output(const RenderScene& scene, const Camera& camera, const FilmSnapshot& snap,
-                                          const RenderOptions& o, const std::string& output, ImageRgbF& img) {
+                                          const RenderOptions& o, const std::string& output, Image& img) {
     std::filesystem::path raw(output);
     raw.replace_extension(".raw.exr");
     if (auto err = write_image(raw.string(), img)) return raw.string() + ": " + *err;
@@ -103,7 +102,7 @@ std::optional<std::string> denoise_output(const RenderScene& scene, const Camera
     DenoiseSettings ds;
     ds.iterations = o.denoise_iterations;
     ds.median = static_cast<float>(o.denoise_median);
-    img.rgb = denoise(snap, aov, ds);
+    img.f32 = denoise(snap, aov, ds);
     return std::nullopt;
 }
 }  // namespace
@@ -218,7 +217,7 @@ int run_render(const RenderOptions& o) {
 
     RenderProgress p = session.progress();
     FilmSnapshot snap = session.snapshot();
-    ImageRgbF img{snap.width, snap.height, snap.rgb};
+    Image img = Image::rgb(snap.width, snap.height, snap.rgb);
     DisplaySettings display;
     display.exposure_ev = static_cast<float>(o.exposure);
     display.tonemap = *tonemap;

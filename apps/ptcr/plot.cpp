@@ -116,7 +116,7 @@ std::optional<std::string> write_loglog_plot(const PlotSpec& spec, const std::st
         cv.rect(L + pw + 14, ly, L + pw + 30, ly + 12, c);
         cv.text(L + pw + 36, ly - 1, s.name, axis, 2);
     }
-    ImageRgbF img{spec.width, spec.height, std::move(cv.rgb)};
+    Image img = Image::rgb(spec.width, spec.height, std::move(cv.rgb));
     DisplaySettings d;
     d.tonemap = ToneMap::None;
     d.dither = false;

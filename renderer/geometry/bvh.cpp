@@ -110,6 +110,131 @@ struct Builder {
         }
     }
 
+    // The binned SAH of one node: per axis, the bins' bounds and counts over the centroid bounds,
+    // and the best split found by sweeping them. Only the nb bins in use are initialized (most
+    // nodes are small: clearing all kMaxBins bins was a visible part of the build).
+    struct Bin {
+        F4 lo, hi;
+        Box4 box() const { return {lo, hi}; }
+    };
+    struct Binning {
+        int nb = 0;
+        Bin box[3][kMaxBins];
+        uint32_t count[3][kMaxBins];
+        alignas(16) float scale3[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        int best_axis = -1, best_bin = -1;
+        float best_cost = kInfinity;
+    };
+
+    float blocks(uint32_t n) const {
+        const uint32_t block = static_cast<uint32_t>(std::max(1, opt.leaf_block));
+        return static_cast<float>((n + block - 1) / block);
+    }
+
+    // Bins prims[begin, end) on every axis in one pass over the range.
+    void bin_range(Binning& bn, uint32_t begin, uint32_t end, const Aabb& cbox, const Box4& cbox4) const {
+        const int nb = bn.nb;
+        for (int axis = 0; axis < 3; ++axis)
+            for (int b = 0; b < nb; ++b) {
+                bn.box[axis][b] = {F4::splat(kInfinity), F4::splat(-kInfinity)};
+                bn.count[axis][b] = 0;
+            }
+        for (int axis = 0; axis < 3; ++axis) {
+            float extent = cbox.hi[axis] - cbox.lo[axis];
+            bn.scale3[axis] = extent > 0.0f ? static_cast<float>(nb) / extent : 0.0f;
+        }
+        const F4 clo = cbox4.lo, scale = F4::load(bn.scale3), top = F4::splat(static_cast<float>(nb - 1));
+        for (uint32_t i = begin; i < end; ++i) {
+            const BuildPrim& bp = prims[i];
+            int b[4];
+            ((bp.centroid() - clo) * scale).bins(top, b);
+            const F4 lo = F4::load(bp.lo), hi = F4::load(bp.hi);
+            for (int axis = 0; axis < 3; ++axis) {
+                Bin& bb = bn.box[axis][b[axis]];
+                bb.lo = min(bb.lo, lo);
+                bb.hi = max(bb.hi, hi);
+                ++bn.count[axis][b[axis]];
+            }
+        }
+    }
+
+    // The cheapest split between bins (surface area times blocks of primitives on each side).
+    void sweep(Binning& bn, const Aabb& cbox) const {
+        const int nb = bn.nb;
+        float right_area[kMaxBins], right_count[kMaxBins];
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(cbox.hi[axis] > cbox.lo[axis])) continue;  // all centroids equal on this axis
+            Box4 acc;
+            uint32_t cnt = 0;
+            for (int b = nb - 1; b > 0; --b) {
+                acc.grow(bn.box[axis][b].box());
+                cnt += bn.count[axis][b];
+                right_area[b] = acc.aabb().area();
+                right_count[b] = blocks(cnt);
+            }
+            acc = Box4{};
+            cnt = 0;
+            for (int b = 0; b < nb - 1; ++b) {
+                acc.grow(bn.box[axis][b].box());
+                cnt += bn.count[axis][b];
+                if (cnt == 0 || right_count[b + 1] == 0) continue;
+                float cost = acc.aabb().area() * blocks(cnt) + right_area[b + 1] * right_count[b + 1];
+                if (cost < bn.best_cost) {
+                    bn.best_cost = cost;
+                    bn.best_axis = axis;
+                    bn.best_bin = b;
+                }
+            }
+        }
+    }
+
+    // Partitions prims[begin, end) by the best split, exactly as binned; the children's bounds
+    // are their bins' union, their centroid bounds are gathered on the way. Returns the middle.
+    uint32_t partition(const Binning& bn, uint32_t begin, uint32_t end, const Aabb& cbox, Box4& lbox, Box4& rbox,
+                       Box4& lcbox, Box4& rcbox) {
+        const int axis = bn.best_axis, best_bin = bn.best_bin;
+        for (int b = 0; b < bn.nb; ++b) (b <= best_bin ? lbox : rbox).grow(bn.box[axis][b].box());
+        const float lo_a = cbox.lo[axis], scale_a = bn.scale3[axis], top_a = static_cast<float>(bn.nb - 1);
+        auto left = [&](const BuildPrim& p) {  // the binning on one axis: the same operations
+            float f = (0.5f * (p.lo[axis] + p.hi[axis]) - lo_a) * scale_a;
+            return static_cast<int>(std::min(std::max(f, 0.0f), top_a)) <= best_bin;
+        };
+        uint32_t i = begin, j = end;
+        for (;;) {  // from both ends, swapping only misplaced pairs
+            while (i < j && left(prims[i])) lcbox.grow(prims[i++].centroid());
+            while (i < j && !left(prims[j - 1])) rcbox.grow(prims[--j].centroid());
+            if (i >= j) break;
+            std::swap(prims[i], prims[j - 1]);
+            lcbox.grow(prims[i++].centroid());
+            rcbox.grow(prims[--j].centroid());
+        }
+        return i;
+    }
+
+    // Builds the two children over [begin, mid) and [mid, end), on two threads near the root;
+    // returns the second child's node index (the first follows its parent).
+    uint32_t build_children(uint32_t begin, uint32_t mid, uint32_t end, int depth, const Box4& lbox,
+                            const Box4& lcbox, const Box4& rbox, const Box4& rcbox) {
+        if (!(parallel_depth > 0 && mid - begin >= kParallelMinPrims && end - mid >= kParallelMinPrims)) {
+            build(begin, mid, depth + 1, lbox, lcbox);
+            return build(mid, end, depth + 1, rbox, rcbox);
+        }
+        // The two halves touch disjoint ranges of `prims`; each builds into its own nodes.
+        std::vector<BvhNode> left_nodes, right_nodes;
+        left_nodes.reserve(2 * (mid - begin));
+        right_nodes.reserve(2 * (end - mid));
+        Builder left{opt, prims, left_nodes, parallel_depth - 1, 0};
+        Builder right{opt, prims, right_nodes, parallel_depth - 1, 0};
+        std::thread worker([&] { right.build(mid, end, depth + 1, rbox, rcbox); });
+        left.build(begin, mid, depth + 1, lbox, lcbox);
+        worker.join();
+        splice(nodes, left_nodes);
+        const auto second = static_cast<uint32_t>(nodes.size());
+        splice(nodes, right_nodes);
+        max_depth = std::max({max_depth, left.max_depth, right.max_depth});
+        return second;
+    }
+
     // Builds the subtree over prims[begin, end), whose bounds and centroid bounds the caller
     // computed (the parent's bins and partition give them without another pass over the
     // range), and returns its node index.
@@ -132,92 +257,20 @@ struct Builder {
             if (count <= 0xffff) return make_leaf();
         }
 
-        // Binned SAH over the centroid bounds, on every axis (binned in one pass over the range).
-        int best_axis = -1, best_bin = -1;
-        float best_cost = kInfinity;
-        const int nb = std::clamp(opt.bins, 2, kMaxBins);
-        const uint32_t block = static_cast<uint32_t>(std::max(1, opt.leaf_block));
-        auto blocks = [block](uint32_t n) { return static_cast<float>((n + block - 1) / block); };
-        // Only the nb bins in use are initialized (most nodes are small: clearing all kMaxBins
-        // bins was a visible part of the build).
-        struct Bin {
-            F4 lo, hi;
-            Box4 box() const { return {lo, hi}; }
-        };
-        Bin bin_box[3][kMaxBins];
-        uint32_t bin_count[3][kMaxBins];
-        for (int axis = 0; axis < 3; ++axis)
-            for (int b = 0; b < nb; ++b) {
-                bin_box[axis][b] = {F4::splat(kInfinity), F4::splat(-kInfinity)};
-                bin_count[axis][b] = 0;
-            }
-        float right_area[kMaxBins], right_count[kMaxBins];
-        alignas(16) float scale3[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        for (int axis = 0; axis < 3; ++axis) {
-            float extent = cbox.hi[axis] - cbox.lo[axis];
-            scale3[axis] = extent > 0.0f ? static_cast<float>(nb) / extent : 0.0f;
-        }
-        const F4 clo = cbox4.lo, scale = F4::load(scale3), top = F4::splat(static_cast<float>(nb - 1));
-        auto bin_of = [&](const BuildPrim& bp, int out[4]) { ((bp.centroid() - clo) * scale).bins(top, out); };
-        for (uint32_t i = begin; i < end; ++i) {
-            const BuildPrim& bp = prims[i];
-            int b[4];
-            bin_of(bp, b);
-            const F4 lo = F4::load(bp.lo), hi = F4::load(bp.hi);
-            for (int axis = 0; axis < 3; ++axis) {
-                Bin& bb = bin_box[axis][b[axis]];
-                bb.lo = min(bb.lo, lo);
-                bb.hi = max(bb.hi, hi);
-                ++bin_count[axis][b[axis]];
-            }
-        }
-        for (int axis = 0; axis < 3; ++axis) {
-            if (!(cbox.hi[axis] > cbox.lo[axis])) continue;  // all centroids equal on this axis
-            Box4 acc;
-            uint32_t cnt = 0;
-            for (int b = nb - 1; b > 0; --b) {
-                acc.grow(bin_box[axis][b].box());
-                cnt += bin_count[axis][b];
-                right_area[b] = acc.aabb().area();
-                right_count[b] = blocks(cnt);
-            }
-            acc = Box4{};
-            cnt = 0;
-            for (int b = 0; b < nb - 1; ++b) {
-                acc.grow(bin_box[axis][b].box());
-                cnt += bin_count[axis][b];
-                if (cnt == 0 || right_count[b + 1] == 0) continue;
-                float cost = acc.aabb().area() * blocks(cnt) + right_area[b + 1] * right_count[b + 1];
-                if (cost < best_cost) { best_cost = cost; best_axis = axis; best_bin = b; }
-            }
-        }
+        Binning bn;
+        bn.nb = std::clamp(opt.bins, 2, kMaxBins);
+        bin_range(bn, begin, end, cbox, cbox4);
+        sweep(bn, cbox);
 
         float parent_area = box.area();
         float leaf_cost = blocks(count);
-        float split_cost = opt.traversal_cost + (parent_area > 0 ? best_cost / parent_area : kInfinity);
+        float split_cost = opt.traversal_cost + (parent_area > 0 ? bn.best_cost / parent_area : kInfinity);
         uint32_t mid;
         int axis;
         Box4 lbox, rbox, lcbox, rcbox;
-        if (best_axis >= 0 && (split_cost < leaf_cost || count > static_cast<uint32_t>(opt.max_leaf_size))) {
-            axis = best_axis;
-            // Partition by the binning above, exactly; the children's bounds are their bins'
-            // union, their centroid bounds are gathered on the way.
-            for (int b = 0; b < nb; ++b) (b <= best_bin ? lbox : rbox).grow(bin_box[axis][b].box());
-            const float lo_a = cbox.lo[axis], scale_a = scale3[axis], top_a = static_cast<float>(nb - 1);
-            auto left = [&](const BuildPrim& p) {  // bin_of on one axis: the same operations
-                float f = (0.5f * (p.lo[axis] + p.hi[axis]) - lo_a) * scale_a;
-                return static_cast<int>(std::min(std::max(f, 0.0f), top_a)) <= best_bin;
-            };
-            uint32_t i = begin, j = end;
-            for (;;) {  // from both ends, swapping only misplaced pairs
-                while (i < j && left(prims[i])) lcbox.grow(prims[i++].centroid());
-                while (i < j && !left(prims[j - 1])) rcbox.grow(prims[--j].centroid());
-                if (i >= j) break;
-                std::swap(prims[i], prims[j - 1]);
-                lcbox.grow(prims[i++].centroid());
-                rcbox.grow(prims[--j].centroid());
-            }
-            mid = i;
+        if (bn.best_axis >= 0 && (split_cost < leaf_cost || count > static_cast<uint32_t>(opt.max_leaf_size))) {
+            axis = bn.best_axis;
+            mid = partition(bn, begin, end, cbox, lbox, rbox, lcbox, rcbox);
         } else if (count <= static_cast<uint32_t>(opt.max_leaf_size)) {
             return make_leaf();
         } else {
@@ -231,25 +284,7 @@ struct Builder {
             range_bounds(prims, begin, mid, lbox, lcbox);
             range_bounds(prims, mid, end, rbox, rcbox);
         }
-        uint32_t second;
-        if (parallel_depth > 0 && mid - begin >= kParallelMinPrims && end - mid >= kParallelMinPrims) {
-            // The two halves touch disjoint ranges of `prims`; each builds into its own nodes.
-            std::vector<BvhNode> left_nodes, right_nodes;
-            left_nodes.reserve(2 * (mid - begin));
-            right_nodes.reserve(2 * (end - mid));
-            Builder left{opt, prims, left_nodes, parallel_depth - 1, 0};
-            Builder right{opt, prims, right_nodes, parallel_depth - 1, 0};
-            std::thread worker([&] { right.build(mid, end, depth + 1, rbox, rcbox); });
-            left.build(begin, mid, depth + 1, lbox, lcbox);
-            worker.join();
-            splice(nodes, left_nodes);
-            second = static_cast<uint32_t>(nodes.size());
-            splice(nodes, right_nodes);
-            max_depth = std::max({max_depth, left.max_depth, right.max_depth});
-        } else {
-            build(begin, mid, depth + 1, lbox, lcbox);
-            second = build(mid, end, depth + 1, rbox, rcbox);
-        }
+        const uint32_t second = build_children(begin, mid, end, depth, lbox, lcbox, rbox, rcbox);
         BvhNode& n = nodes[node_index];
         n.lo = box.lo; n.hi = box.hi;
         n.offset = second;

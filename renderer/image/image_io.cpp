@@ -23,12 +23,12 @@ std::optional<ImageFormat> image_format_for(const std::string& path) {
     return std::nullopt;
 }
 
-std::vector<unsigned char> to_srgb8(const ImageRgbF& img, const DisplaySettings& display) {
+std::vector<unsigned char> to_srgb8(const Image& img, const DisplaySettings& display) {
     std::vector<unsigned char> out(static_cast<size_t>(img.width) * img.height * 3);
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             size_t i = 3 * (static_cast<size_t>(y) * img.width + x);
-            Vec3 c(img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]);
+            Vec3 c(img.f32[i], img.f32[i + 1], img.f32[i + 2]);
             for (int k = 0; k < 3; ++k) if (!std::isfinite(c[k])) c[k] = 0.0f;
             c = apply_tonemap(c, display.exposure_ev, display.tonemap);
             // Triangular-free, deterministic dither of +-0.5 LSB from a pixel hash.
@@ -45,14 +45,14 @@ std::vector<unsigned char> to_srgb8(const ImageRgbF& img, const DisplaySettings&
 
 namespace {
 
-std::optional<std::string> write_pfm(const std::string& path, const ImageRgbF& img) {
+std::optional<std::string> write_pfm(const std::string& path, const Image& img) {
     std::ofstream f(path, std::ios::binary);
     if (!f) return "cannot open for writing";
     // Header; a negative scale means little-endian data. Rows go bottom to top.
     f << "PF\n" << img.width << " " << img.height << "\n-1.0\n";
     std::vector<float> row(static_cast<size_t>(img.width) * 3);
     for (int y = img.height - 1; y >= 0; --y) {
-        std::memcpy(row.data(), &img.rgb[3 * static_cast<size_t>(y) * img.width], row.size() * sizeof(float));
+        std::memcpy(row.data(), &img.f32[3 * static_cast<size_t>(y) * img.width], row.size() * sizeof(float));
         if constexpr (std::endian::native == std::endian::big)
             for (float& v : row) v = std::bit_cast<float>(__builtin_bswap32(std::bit_cast<uint32_t>(v)));
         f.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size() * sizeof(float)));
@@ -64,11 +64,11 @@ std::optional<std::string> write_pfm(const std::string& path, const ImageRgbF& i
 
 }  // namespace
 
-std::optional<std::string> write_image(const std::string& path, const ImageRgbF& img,
+std::optional<std::string> write_image(const std::string& path, const Image& img,
                                        const DisplaySettings& display) {
     auto fmt = image_format_for(path);
     if (!fmt) return "unknown image format (use .png, .exr or .pfm)";
-    if (img.width <= 0 || img.height <= 0 || img.rgb.size() != 3u * img.width * img.height)
+    if (!img.is_rgb_float())
         return "empty image";
     namespace fs = std::filesystem;
     fs::path target(path);
@@ -81,7 +81,7 @@ std::optional<std::string> write_image(const std::string& path, const ImageRgbF&
             err = "cannot write PNG";
     } else if (*fmt == ImageFormat::Exr) {
         const char* msg = nullptr;
-        int rc = SaveEXR(img.rgb.data(), img.width, img.height, 3, 0, tmp.c_str(), &msg);
+        int rc = SaveEXR(img.f32.data(), img.width, img.height, 3, 0, tmp.c_str(), &msg);
         if (rc < 0) {
             err = std::string("cannot write EXR") + (msg ? std::string(": ") + msg : "");
             if (msg) FreeEXRErrorMessage(msg);
@@ -100,52 +100,6 @@ std::optional<std::string> write_image(const std::string& path, const ImageRgbF&
         return "cannot move the image into place: " + ec.message();
     }
     return std::nullopt;
-}
-
-std::optional<ImageRgbF> read_pfm(const std::string& path, std::string* error) {
-    auto fail = [&](const char* m) -> std::optional<ImageRgbF> {
-        if (error) *error = m;
-        return std::nullopt;
-    };
-    std::ifstream f(path, std::ios::binary);
-    if (!f) return fail("cannot open");
-    std::string magic;
-    int w = 0, h = 0;
-    double scale = 0;
-    f >> magic >> w >> h >> scale;
-    f.get();  // the single whitespace after the scale
-    if (!f || (magic != "PF" && magic != "Pf")) return fail("not a PFM file");
-    if (w <= 0 || h <= 0 || w > 65536 || h > 65536) return fail("bad PFM size");
-    const int comps = magic == "PF" ? 3 : 1;
-    std::vector<float> data(static_cast<size_t>(w) * h * comps);
-    f.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(float)));
-    if (!f) return fail("truncated PFM data");
-    bool file_le = scale < 0;
-    if (file_le != (std::endian::native == std::endian::little))
-        for (float& v : data) v = std::bit_cast<float>(__builtin_bswap32(std::bit_cast<uint32_t>(v)));
-    ImageRgbF img{w, h, std::vector<float>(static_cast<size_t>(w) * h * 3)};
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c)
-                img.rgb[3 * (static_cast<size_t>(y) * w + x) + c] =
-                    data[comps * (static_cast<size_t>(h - 1 - y) * w + x) + (comps == 3 ? c : 0)];
-    return img;
-}
-
-std::optional<ImageRgbF> read_exr(const std::string& path, std::string* error) {
-    float* rgba = nullptr;
-    int w = 0, h = 0;
-    const char* msg = nullptr;
-    if (LoadEXR(&rgba, &w, &h, path.c_str(), &msg) < 0) {
-        if (error) *error = msg ? msg : "cannot read EXR";
-        if (msg) FreeEXRErrorMessage(msg);
-        return std::nullopt;
-    }
-    ImageRgbF img{w, h, std::vector<float>(static_cast<size_t>(w) * h * 3)};
-    for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i)
-        for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = rgba[4 * i + c];
-    free(rgba);
-    return img;
 }
 
 }  // namespace ptcr

@@ -1,10 +1,13 @@
 #pragma once
-// Writing (and, for tests and tools, reading) images. PNG is display-referred: exposed, tone
-// mapped, sRGB, 8-bit, dithered. EXR and PFM hold the linear float radiance untouched.
+// Writing images: the renderer's float RGB output (Image::rgb, engine/image.h) to PNG, EXR or
+// PFM. PNG is display-referred: exposed, tone mapped, sRGB, 8-bit, dithered. EXR and PFM hold
+// the linear float radiance untouched. Reading goes through the one reader, load_image_file
+// or load_image_rgb (engine/image.h).
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/image.h"
 #include "renderer/image/tonemap.h"
 
 namespace ptcr {
@@ -15,27 +18,16 @@ struct DisplaySettings {
     bool dither = true;
 };
 
-/// A float RGB image, top row first.
-struct ImageRgbF {
-    int width = 0, height = 0;
-    std::vector<float> rgb;
-};
-
 enum class ImageFormat { Png, Exr, Pfm };
 /// The format implied by the file extension (case-insensitive), if it is one we write.
 std::optional<ImageFormat> image_format_for(const std::string& path);
 
-/// Writes `img` to `path` (format from the extension) through a temporary file and a rename.
-/// Returns an error message on failure.
-std::optional<std::string> write_image(const std::string& path, const ImageRgbF& img,
+/// Writes `img` (a float RGB image: Image::is_rgb_float) to `path` (format from the extension)
+/// through a temporary file and a rename. Returns an error message on failure.
+std::optional<std::string> write_image(const std::string& path, const Image& img,
                                        const DisplaySettings& display = {});
 
 /// 8-bit sRGB bytes (RGB) of the display transform, as written to PNG.
-std::vector<unsigned char> to_srgb8(const ImageRgbF& img, const DisplaySettings& display);
-
-/// Reads a PFM (colour "PF" or grey "Pf", either byte order) into top-row-first RGB.
-std::optional<ImageRgbF> read_pfm(const std::string& path, std::string* error = nullptr);
-/// Reads an EXR's RGB channels.
-std::optional<ImageRgbF> read_exr(const std::string& path, std::string* error = nullptr);
+std::vector<unsigned char> to_srgb8(const Image& img, const DisplaySettings& display);
 
 }  // namespace ptcr

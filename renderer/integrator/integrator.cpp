@@ -86,6 +86,137 @@ Vec3 medium_direct(const RenderScene& scene, const SurfacePoint& ref, const Vec3
     if (!(max_component(tr) > 0.0f)) return Vec3(0.0f);
     return ls->le * tr * (ph * w / ls->pdf);
 }
+
+// The state of one path between its vertices.
+struct PathState {
+    Vec3 L{0.0f}, beta{1.0f};
+    Ray ray;
+    bool specular_bounce = false;
+    float prev_pdf = 0.0f;   // solid-angle pdf of the direction that produced `ray` (BSDF or phase)
+    float eta_scale = 1.0f;  // radiance scaling by refraction, undone for Russian roulette
+    Vec3 prev_p{0.0f};
+    MediumStack media;       // the closed objects the path is inside
+    int depth = 0;           // scattering events so far: surface bounces and scatterings in media
+    int pass_through = 0;
+    int only_bounce = -1;    // the Bounce debug view keeps only light that scattered this often
+
+    PathState(const Ray& camera_ray, const MediumStack& camera_media, int only)
+        : ray(camera_ray), media(camera_media), only_bounce(only) {}
+    void add(const Vec3& c, int bounces) {
+        if (only_bounce < 0 || bounces == only_bounce) L += c;
+    }
+    // Russian roulette once the path has some depth (on throughput without the eta scale, so
+    // paths inside glass are not killed for carrying compressed radiance). False: stop.
+    bool roulette(Sampler& sampler) {
+        float m = max_component(beta * eta_scale);
+        if (depth >= 1 && m < 1.0f) {
+            float q = std::fmax(0.0f, 1.0f - m);
+            if (sampler.get1d() < q) return false;
+            beta /= 1.0f - q;
+        }
+        return max_component(beta) > 0.0f;
+    }
+};
+
+// What a vertex in a medium leaves the path loop to do.
+enum class Step { Stop, Next, Surface };
+
+// With media, before the surface: the free flight through the medium the ray travels in (a
+// scattering event there is the vertex: light sampling, then phase sampling), or an
+// index-matched boundary crossed without a bounce. Surface: go on with the surface hit.
+Step medium_vertex(const RenderScene& scene, const IntegratorSettings& settings, PathState& p,
+                   const std::optional<SurfaceInteraction>& si, Sampler& sampler, uint32_t dim0, bool have_lights,
+                   TraceCounters& counters) {
+    if (const int32_t mid = p.media.current(); mid >= 0) {
+        const HomogeneousMedium& med = scene.medium(mid);
+        const float dlen = glm::length(p.ray.d);
+        const Vec3 dir = p.ray.d / dlen;
+        sampler.set_dimension(dim0 + kDimMedium);
+        const float u_channel = sampler.get1d();
+        const MediumSample ms = med.sample(si ? si->t * dlen : kInfinity, p.beta, u_channel, sampler.get1d());
+        p.beta *= ms.weight;
+        sampler.set_dimension(dim0);
+        if (ms.scattered) {
+            if (p.depth >= settings.max_bounces || !(max_component(p.beta) > 0.0f)) return Step::Stop;
+            SurfacePoint ref;
+            ref.p = p.ray.o + dir * ms.t;
+            float u_choose = sampler.get1d();
+            Vec2 u_light = sampler.get2d();
+            if (have_lights)
+                p.add(p.beta * medium_direct(scene, ref, dir, med, p.media, u_choose, u_light, settings.light_strategy,
+                                             counters),
+                      p.depth + 1);
+            sampler.get1d();  // the lobe choice of a surface vertex: unused here
+            // Phase sampling is exact, so the weight phase / pdf is 1.
+            const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
+            p.prev_pdf = hg_phase(med.g, glm::dot(dir, wi));
+            p.specular_bounce = false;
+            p.prev_p = ref.p;
+            p.ray = Ray{ref.p, wi};
+            if (!p.roulette(sampler)) return Step::Stop;
+            ++p.depth;
+            return Step::Next;
+        }
+        if (!(max_component(p.beta) > 0.0f)) return Step::Stop;
+    }
+    // An index-matched medium boundary: crossed without a bounce, like alpha.
+    if (si && p.pass_through < kMaxPassThrough) {
+        const Material& bm = scene.material(si->info.material);
+        if (bm.index_matched) {
+            p.media.cross(si->info.material, bm.interior_medium, glm::dot(p.ray.d, si->sp.ng) < 0.0f);
+            p.ray = spawn_ray(si->sp, p.ray.d);
+            ++p.pass_through;
+            return Step::Next;
+        }
+    }
+    return Step::Surface;
+}
+
+// Emission found by BSDF or phase sampling (`emission`: the material's, textures applied),
+// weighted against light sampling when the emitter is a sampled light.
+void surface_emission(const RenderScene& scene, LightStrategy strategy, PathState& p, const SurfaceInteraction& si,
+                      const Material& mat, const Vec3& emission, const Vec3& wo) {
+    Vec3 le = emission_toward(emission, mat.two_sided_emission, mat.desc.cosine_emission, si.sp.ng, wo);
+    if (si.info.light < 0 || p.depth == 0 || p.specular_bounce) {
+        p.add(p.beta * le, p.depth);
+    } else if (le != Vec3(0.0f)) {
+        float pl = light_pdf(scene, static_cast<uint32_t>(si.info.light), p.prev_p, si.sp.p, si.sp.ng);
+        p.add(p.beta * le * bsdf_hit_weight(strategy, p.prev_pdf, pl), p.depth);
+    }
+}
+
+// Next-event estimation at a surface: one light sample, weighted against BSDF sampling; with
+// media the shadow ray starts in the medium on its side of the surface.
+template <bool kMedia>
+void surface_direct(const RenderScene& scene, LightStrategy strategy, PathState& p, const SurfaceInteraction& si,
+                    const Material& mat, const Bsdf& bsdf, const Vec3& wo, float u_choose, Vec2 u_light,
+                    TraceCounters& counters) {
+    auto ls = sample_light(scene, si.sp, u_choose, u_light);
+    if (!ls || ls->le == Vec3(0.0f)) return;
+    Vec3 f = bsdf.eval(wo, ls->wi);
+    // BSDF sampling alone finds every non-delta light: no shadow ray for it.
+    const bool traced = strategy != LightStrategy::BsdfOnly || ls->delta;
+    if (f == Vec3(0.0f) || !traced) return;
+    ++counters.rays;
+    const Ray shadow = spawn_ray_to(si.sp, ls->point);
+    if constexpr (kMedia) {
+        MediumStack side_media = p.media;
+        const float side = glm::dot(ls->wi, si.sp.ng);
+        if (mat.is_volumetric() && side * glm::dot(wo, si.sp.ng) < 0.0f)
+            side_media.cross(si.info.material, mat.interior_medium, side < 0.0f);
+        const Vec3 tr = shadow_transmittance_media(scene, shadow, side_media);
+        if (max_component(tr) > 0.0f) {
+            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
+            p.add(p.beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf), p.depth + 1);
+        }
+    } else {
+        float tr = shadow_transmittance(scene, shadow, 1.0f);
+        if (tr > 0.0f) {
+            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
+            p.add(p.beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf), p.depth + 1);
+        }
+    }
+}
 }  // namespace
 
 PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings settings,
@@ -105,34 +236,10 @@ template <bool kMedia>
 Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                              TraceCounters& counters) const {
     constexpr uint32_t kDimsPerVertex = kMedia ? 10 : 8;
-    Vec3 L(0.0f), beta(1.0f);
-    Ray ray = camera_ray;
-    bool specular_bounce = false;
-    float prev_pdf = 0.0f;   // solid-angle pdf of the direction that produced `ray` (BSDF or phase)
-    float eta_scale = 1.0f;  // radiance scaling by refraction, undone for Russian roulette
-    Vec3 prev_p(0.0f);
-    MediumStack media = camera_media_;  // the closed objects the camera is inside
+    // Starts inside the closed objects the camera is in.
+    PathState p(camera_ray, camera_media_, settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1);
     const bool have_lights = !scene_.light_sampler().empty();
-    int depth = 0;  // scattering events so far: surface bounces and scatterings in media
-    int pass_through = 0;
-    // The Bounce debug view keeps only light that scattered exactly `debug_bounce` times.
-    const int only_bounce = settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1;
-    auto add = [&](const Vec3& c, int bounces) {
-        if (only_bounce < 0 || bounces == only_bounce) L += c;
-    };
     const LightStrategy strategy = settings_.light_strategy;
-
-    // Russian roulette once the path has some depth (on throughput without the eta scale,
-    // so paths inside glass are not killed for carrying compressed radiance). False: stop.
-    auto roulette = [&]() {
-        float m = max_component(beta * eta_scale);
-        if (depth >= 1 && m < 1.0f) {
-            float q = std::fmax(0.0f, 1.0f - m);
-            if (sampler.get1d() < q) return false;
-            beta /= 1.0f - q;
-        }
-        return max_component(beta) > 0.0f;
-    };
 
     // Each path vertex (surface hit, scattering event or alpha pass-through) has its own
     // block of sampler dimensions.
@@ -140,146 +247,68 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
         const uint32_t dim0 = kFirstDimension + kDimsPerVertex * vertex;
         sampler.set_dimension(dim0);
         ++counters.rays;
-        auto si = scene_.intersect(ray);
+        auto si = scene_.intersect(p.ray);
 
         if constexpr (kMedia) {
-            if (const int32_t mid = media.current(); mid >= 0) {
-                const HomogeneousMedium& med = scene_.medium(mid);
-                const float dlen = glm::length(ray.d);
-                const Vec3 dir = ray.d / dlen;
-                sampler.set_dimension(dim0 + kDimMedium);
-                const float u_channel = sampler.get1d();
-                const MediumSample ms = med.sample(si ? si->t * dlen : kInfinity, beta, u_channel, sampler.get1d());
-                beta *= ms.weight;
-                sampler.set_dimension(dim0);
-                if (ms.scattered) {
-                    if (depth >= settings_.max_bounces || !(max_component(beta) > 0.0f)) break;
-                    SurfacePoint ref;
-                    ref.p = ray.o + dir * ms.t;
-                    float u_choose = sampler.get1d();
-                    Vec2 u_light = sampler.get2d();
-                    if (have_lights) add(beta * medium_direct(scene_, ref, dir, med, media, u_choose, u_light, strategy, counters), depth + 1);
-                    sampler.get1d();  // the lobe choice of a surface vertex: unused here
-                    // Phase sampling is exact, so the weight phase / pdf is 1.
-                    const Vec3 wi = sample_hg(med.g, dir, sampler.get2d());
-                    prev_pdf = hg_phase(med.g, glm::dot(dir, wi));
-                    specular_bounce = false;
-                    prev_p = ref.p;
-                    ray = Ray{ref.p, wi};
-                    if (!roulette()) break;
-                    ++depth;
-                    continue;
-                }
-                if (!(max_component(beta) > 0.0f)) break;
-            }
-            // An index-matched medium boundary: crossed without a bounce, like alpha below.
-            if (si && pass_through < kMaxPassThrough) {
-                const Material& bm = scene_.material(si->info.material);
-                if (bm.index_matched) {
-                    media.cross(si->info.material, bm.interior_medium, glm::dot(ray.d, si->sp.ng) < 0.0f);
-                    ray = spawn_ray(si->sp, ray.d);
-                    ++pass_through;
-                    continue;
-                }
-            }
+            const Step step = medium_vertex(scene_, settings_, p, si, sampler, dim0, have_lights, counters);
+            if (step == Step::Stop) break;
+            if (step == Step::Next) continue;
         }
 
         if (!si) {
             // Escaped: background, environment and sun (MIS-weighted against light sampling).
-            add(beta * escaped_radiance(scene_, ray.d, prev_pdf, depth > 0 && !specular_bounce, strategy), depth);
+            p.add(p.beta * escaped_radiance(scene_, p.ray.d, p.prev_pdf, p.depth > 0 && !p.specular_bounce, strategy),
+                  p.depth);
             break;
         }
-        const Vec3 wo = -glm::normalize(ray.d);
+        const Vec3 wo = -glm::normalize(p.ray.d);
         const Material& mat = scene_.material(si->info.material);
 
         // Alpha: transparent surfaces are crossed without counting a bounce.
-        if (mat.has_alpha && pass_through < kMaxPassThrough) {
+        if (mat.has_alpha && p.pass_through < kMaxPassThrough) {
             float a = scene_.eval_alpha(*si);
             sampler.set_dimension(dim0 + kDimAlpha);
             if (a < 1.0f && sampler.get1d() >= a) {
-                ray = spawn_ray(si->sp, ray.d);
-                ++pass_through;
+                p.ray = spawn_ray(si->sp, p.ray.d);
+                ++p.pass_through;
                 continue;
             }
             sampler.set_dimension(dim0);
         }
         MaterialPoint mp = scene_.eval_material(*si);
         if (mp.unlit) {
-            add(beta * mp.emission, depth);
+            p.add(p.beta * mp.emission, p.depth);
             break;
         }
-
-        // Emission found by BSDF or phase sampling, weighted against light sampling when the
-        // emitter is a sampled light.
-        if (mat.is_emissive()) {
-            Vec3 le = emission_toward(mp.emission, mat.two_sided_emission, mat.desc.cosine_emission,
-                                      si->sp.ng, wo);
-            if (si->info.light < 0 || depth == 0 || specular_bounce) {
-                add(beta * le, depth);
-            } else if (le != Vec3(0.0f)) {
-                float pl = light_pdf(scene_, static_cast<uint32_t>(si->info.light), prev_p, si->sp.p, si->sp.ng);
-                add(beta * le * bsdf_hit_weight(strategy, prev_pdf, pl), depth);
-            }
-        }
-        if (depth >= settings_.max_bounces) break;
+        if (mat.is_emissive()) surface_emission(scene_, strategy, p, *si, mat, mp.emission, wo);
+        if (p.depth >= settings_.max_bounces) break;
 
         Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided);
-
-        // Next-event estimation.
         float u_choose = sampler.get1d();
         Vec2 u_light = sampler.get2d();
-        if (have_lights && !bsdf.is_specular()) {
-            auto ls = sample_light(scene_, si->sp, u_choose, u_light);
-            if (ls && ls->le != Vec3(0.0f)) {
-                Vec3 f = bsdf.eval(wo, ls->wi);
-                // BSDF sampling alone finds every non-delta light: no shadow ray for it.
-                const bool traced = strategy != LightStrategy::BsdfOnly || ls->delta;
-                if (f != Vec3(0.0f) && traced) {
-                    ++counters.rays;
-                    const Ray shadow = spawn_ray_to(si->sp, ls->point);
-                    if constexpr (kMedia) {
-                        // The shadow ray starts in the medium on its side of the surface.
-                        MediumStack side_media = media;
-                        const float side = glm::dot(ls->wi, si->sp.ng);
-                        if (mat.is_volumetric() && side * glm::dot(wo, si->sp.ng) < 0.0f)
-                            side_media.cross(si->info.material, mat.interior_medium, side < 0.0f);
-                        const Vec3 tr = shadow_transmittance_media(scene_, shadow, side_media);
-                        if (max_component(tr) > 0.0f) {
-                            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
-                            add(beta * f * bsdf.abs_cos(ls->wi) * ls->le * tr * (w / ls->pdf), depth + 1);
-                        }
-                    } else {
-                        float tr = shadow_transmittance(scene_, shadow, 1.0f);
-                        if (tr > 0.0f) {
-                            float w = light_sample_weight(strategy, ls->pdf, bsdf.pdf(wo, ls->wi), ls->delta);
-                            add(beta * f * bsdf.abs_cos(ls->wi) * ls->le * (tr * w / ls->pdf), depth + 1);
-                        }
-                    }
-                }
-            }
-        }
+        if (have_lights && !bsdf.is_specular())
+            surface_direct<kMedia>(scene_, strategy, p, *si, mat, bsdf, wo, u_choose, u_light, counters);
 
         // Continue the path by sampling the BSDF.
         float uc = sampler.get1d();
         auto bs = bsdf.sample(wo, sampler.get2d(), uc);
         if (!bs || bs->f == Vec3(0.0f) || !(bs->pdf > 0.0f)) break;
-        beta *= bs->f * (bsdf.abs_cos(bs->wi) / bs->pdf);
-        specular_bounce = bs->specular;
-        prev_pdf = bs->specular ? 0.0f : bs->pdf;
-        prev_p = si->sp.p;
+        p.beta *= bs->f * (bsdf.abs_cos(bs->wi) / bs->pdf);
+        p.specular_bounce = bs->specular;
+        p.prev_pdf = bs->specular ? 0.0f : bs->pdf;
+        p.prev_p = si->sp.p;
         if (bs->transmission) {
-            eta_scale *= bs->eta * bs->eta;
+            p.eta_scale *= bs->eta * bs->eta;
             // Refracting into or out of a closed object (normals point outwards).
             if constexpr (kMedia)
                 if (mat.is_volumetric())
-                    media.cross(si->info.material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
+                    p.media.cross(si->info.material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
         }
-        ray = spawn_ray(si->sp, bs->wi);
-        if (!roulette()) break;
-        ++depth;
+        p.ray = spawn_ray(si->sp, bs->wi);
+        if (!p.roulette(sampler)) break;
+        ++p.depth;
     }
-    return L;
+    return p.L;
 }
-
 
 }  // namespace ptcr

@@ -42,15 +42,15 @@ int main() {
         // The ramp: x spans 2^-14 .. 2^8 in radiance, rows vary the hue (grey, saturated
         // primaries, mixed colours, and out-of-range values: negative, NaN, infinity).
         const int W = 512, H = 8;
-        ImageRgbF img{W, H, std::vector<float>(3u * W * H)};
+        Image img = Image::rgb(W, H, std::vector<float>(3u * W * H));
         const float hues[H][3] = {{1, 1, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0.5f, 0.1f}, {0.2f, 0.6f, 1}, {0.9f, 0.9f, 0.3f}, {1, 1, 1}};
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 float v = std::exp2(-14.0f + 22.0f * static_cast<float>(x) / (W - 1));
-                for (int c = 0; c < 3; ++c) img.rgb[3 * (y * W + x) + c] = v * hues[y][c];
-                if (y == H - 1 && x % 7 == 0) img.rgb[3 * (y * W + x)] = (x % 3 == 0) ? -1.0f : (x % 3 == 1) ? NAN : INFINITY;
+                for (int c = 0; c < 3; ++c) img.f32[3 * (y * W + x) + c] = v * hues[y][c];
+                if (y == H - 1 && x % 7 == 0) img.f32[3 * (y * W + x)] = (x % 3 == 0) ? -1.0f : (x % 3 == 1) ? NAN : INFINITY;
             }
-        display.upload(W, H, img.rgb.data());
+        display.upload(W, H, img.f32.data());
 
         GLuint fbo = 0, tex = 0;
         glGenFramebuffers(1, &fbo);

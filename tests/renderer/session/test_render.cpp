@@ -475,8 +475,8 @@ TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform an
                 ++n;
             }
         if (std::getenv("PTCR_DBG_MODE")) {
-            ImageRgbF va{a.width, a.height, a.rgb}, vb{b.width, b.height, b.rgb};
-            for (size_t i = 0; i < a.variance.size(); ++i) { va.rgb[3 * i + 2] = a.variance[i]; vb.rgb[3 * i + 2] = b.variance[i]; }
+            Image va = Image::rgb(a.width, a.height, a.rgb), vb = Image::rgb(b.width, b.height, b.rgb);
+            for (size_t i = 0; i < a.variance.size(); ++i) { va.f32[3 * i + 2] = a.variance[i]; vb.f32[3 * i + 2] = b.variance[i]; }
             write_image("/tmp/r/mis_a" + std::to_string(cfg) + ".pfm", va);
             write_image("/tmp/r/mis_b" + std::to_string(cfg) + ".pfm", vb);
         }
