@@ -10,17 +10,11 @@ add_executable(ptcr
   ptcr/cmd_view.cpp
   ptcr/progress.cpp
   ptcr/cmd_bench.cpp
-  ptcr/bench_embree.cpp
 )
-target_link_libraries(ptcr PRIVATE ptcr_renderer PkgConfig::STB CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
+target_link_libraries(ptcr PRIVATE ptcr_bench ptcr_renderer PkgConfig::STB CLI11::CLI11 nlohmann_json::nlohmann_json ptcr_warnings)
 target_compile_definitions(ptcr PRIVATE PTCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(ptcr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 if(PTCR_HAVE_VIEWER)
   target_link_libraries(ptcr PRIVATE ptcr_ui)
   target_compile_definitions(ptcr PRIVATE PTCR_HAVE_VIEWER=1)
-endif()
-# Optional: Intel Embree 3 as a reference backend for `ptcr bench` (libembree-dev).
-if(embree_FOUND)
-  target_link_libraries(ptcr PRIVATE embree)
-  target_compile_definitions(ptcr PRIVATE PTCR_HAVE_EMBREE=1)
 endif()

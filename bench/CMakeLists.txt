@@ -1,9 +1,16 @@
-# Benchmarks print figures; they are never part of the test suite.
+# Every benchmark lives here; they print figures and are never part of the test suite.
+# ptcr_bench is the BVH benchmark behind `ptcr bench` (bench/bvh_bench.h); the programs below
+# measure loading, kernels, sessions, many lights and image differences.
+add_library(ptcr_bench STATIC bvh_bench.cpp bench_embree.cpp)
+target_link_libraries(ptcr_bench PUBLIC ptcr_renderer PRIVATE nlohmann_json::nlohmann_json ptcr_warnings)
+# Optional: Intel Embree 3 as a reference backend (libembree-dev).
+if(embree_FOUND)
+  target_link_libraries(ptcr_bench PRIVATE embree)
+  target_compile_definitions(ptcr_bench PRIVATE PTCR_HAVE_EMBREE=1)
+endif()
 add_executable(ptcr_session_bench session_bench.cpp)
 target_link_libraries(ptcr_session_bench PRIVATE ptcr_renderer ptcr_warnings)
-add_executable(ptcr_bvh_vs_brute bvh_vs_brute.cpp)
-target_link_libraries(ptcr_bvh_vs_brute PRIVATE ptcr_renderer ptcr_warnings)
-set_target_properties(ptcr_session_bench ptcr_bvh_vs_brute PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set_target_properties(ptcr_session_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_executable(ptcr_load_bench load_bench.cpp)
 target_link_libraries(ptcr_load_bench PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

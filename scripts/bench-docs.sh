@@ -60,7 +60,7 @@ for sc in scenes:
     lines.append("")
 sweep = [r for r in records if r["scene"] == "sweep"]
 if sweep:
-    lines.append("**BVH against brute force** (the thesis's Table 3.3 sweep: a square of k triangles, one thread, Mrays/s)\n")
+    lines.append("**BVH against brute force** (PTCR 2.0's sweep, [history](history.md#measurements): a square of k triangles, one thread, Mrays/s)\n")
     lines.append("| triangles | wide SIMD | binary | brute | SIMD / brute |")
     lines.append("|---|---|---|---|---|")
     for tris in sorted({r["triangles"] for r in sweep}):

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bvh_bench.h"
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
 
@@ -74,22 +75,7 @@ struct ViewOptions {
 };
 void add_view_command(CLI::App& app, ViewOptions& opt);
 int run_view(const ViewOptions& opt);
-struct BenchOptions {
-    std::vector<std::string> scenes;
-    std::string json;
-    int threads = 0;  ///< 0 = hardware threads
-    int rays = 200000;
-    bool no_embree = false;
-    bool sweep = false, sweep_only = false;
-    bool no_check = false;
-    int repeat = 3;  ///< each timing is the best of this many runs
-    int sah_bins = 0, max_leaf = 0;   ///< 0 = the renderer's defaults
-    double sah_traversal_cost = 0.0;
-    int leaf_block = 0;               ///< 0 = the renderer's default
-    double spatial_split_alpha = 0.0; ///< SBVH knob; 0 = off
-    int wide_width = 0;               ///< 4 or 8 forces the wide BVH's node width; 0 = by CPU
-    std::vector<std::string> backends, kinds;  ///< empty = all
-};
+using bench::BenchOptions;  ///< bench/bvh_bench.h
 void add_bench_command(CLI::App& app, BenchOptions& opt);
 int run_bench(const BenchOptions& opt);
 struct ConvergeOptions {

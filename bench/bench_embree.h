@@ -6,7 +6,7 @@
 
 #include "renderer/scene/render_scene.h"
 
-namespace ptcr::cli {
+namespace ptcr::bench {
 
 class EmbreeScene {
 public:
@@ -21,4 +21,4 @@ public:
     virtual size_t bytes() const = 0;  ///< memory Embree reported for the scene
 };
 
-}  // namespace ptcr::cli
+}  // namespace ptcr::bench

@@ -1,4 +1,4 @@
-#include "bench_embree.h"
+#include "bench/bench_embree.h"
 
 #ifdef PTCR_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -7,7 +7,7 @@
 #include <chrono>
 #include <string>
 
-namespace ptcr::cli {
+namespace ptcr::bench {
 
 namespace {
 
@@ -153,13 +153,13 @@ std::unique_ptr<EmbreeScene> EmbreeScene::create(const RenderScene& scene, int t
     return std::make_unique<EmbreeImpl>(scene, threads);
 }
 
-}  // namespace ptcr::cli
+}  // namespace ptcr::bench
 
 #else
 
-namespace ptcr::cli {
+namespace ptcr::bench {
 bool EmbreeScene::available() { return false; }
 std::unique_ptr<EmbreeScene> EmbreeScene::create(const RenderScene&, int) { return nullptr; }
-}  // namespace ptcr::cli
+}  // namespace ptcr::bench
 
 #endif
