@@ -105,6 +105,131 @@ std::optional<std::string> denoise_output(const RenderScene& scene, const Camera
     img.f32 = denoise(snap, aov, ds);
     return std::nullopt;
 }
+// The numeric options' ranges; the message for the first one out of range.
+std::optional<std::string> check_numbers(const RenderOptions& o) {
+    if (o.spp == 0 || o.spp < -1 || o.spp > 1000000000ll) return "--spp must be between 1 and 1e9";
+    if (o.time < 0.0 || !std::isfinite(o.time) || o.time > 1e7) return "--time must be a positive number of seconds";
+    if (o.width < 0 || o.width > kMaxSide || o.height < 0 || o.height > kMaxSide)
+        return "--width and --height must be between 1 and " + std::to_string(kMaxSide);
+    if (o.threads < 0 || o.threads > 4096) return "--threads must be between 0 (all) and 4096";
+    if (o.max_bounces < -1 || o.max_bounces > 100000) return "--max-bounces must be between 0 and 100000";
+    if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return "--exposure must be between -100 and 100 EV";
+    return std::nullopt;
+}
+
+// Image size: explicit values win; otherwise the scene's, else 720 high and the camera's aspect
+// (or 4:3); clamped to kMaxSide.
+std::pair<int, int> image_size(const RenderOptions& o, const SceneDesc& desc, const CameraDesc& cam) {
+    double aspect = cam.aspect > 0.0 ? cam.aspect : 4.0 / 3.0;
+    int w = o.width, h = o.height;
+    if (w == 0 && h == 0) {
+        h = desc.settings.height > 0 ? desc.settings.height : 720;
+        w = desc.settings.width > 0 ? desc.settings.width : static_cast<int>(std::lround(h * aspect));
+    } else if (w == 0) {
+        w = static_cast<int>(std::lround(h * aspect));
+    } else if (h == 0) {
+        h = static_cast<int>(std::lround(w / aspect));
+    }
+    return {std::clamp(w, 1, kMaxSide), std::clamp(h, 1, kMaxSide)};
+}
+
+// The session's settings from the options, falling back on the scene's render settings.
+RenderSettings render_settings(const RenderOptions& o, const SceneDesc& desc, int w, int h) {
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    if (o.spp > 0) rs.spp = static_cast<uint64_t>(o.spp);
+    else rs.spp = o.time > 0.0 ? 0 : static_cast<uint64_t>(desc.settings.spp > 0 ? desc.settings.spp : 64);
+    rs.time_limit = o.time;
+    rs.seed = o.seed;
+    rs.threads = o.threads;
+    rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc.settings.max_bounces;
+    static const std::pair<const char*, DebugView> kViews[] = {
+        {"normals", DebugView::ShadingNormal}, {"uv", DebugView::Uv}, {"front-back", DebugView::FrontBack},
+        {"depth", DebugView::Depth}, {"bvh-cost", DebugView::BvhCost}, {"wireframe", DebugView::Wireframe},
+        {"albedo", DebugView::Albedo}};
+    for (const auto& [name, view] : kViews)
+        if (o.debug_view == name) rs.integrator.debug_view = view;
+    rs.integrator.sampler = o.sampler.empty() ? desc.settings.sampler
+                            : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
+
+    rs.noise_target = o.noise_target;
+    rs.integrator.light_strategy = o.light_strategy == "bsdf"      ? LightStrategy::BsdfOnly
+                                   : o.light_strategy == "nee"     ? LightStrategy::NeeOnly
+                                   : o.light_strategy == "mixture" ? LightStrategy::Mixture
+                                                                   : LightStrategy::Mis;
+    rs.adaptive.enabled = o.adaptive;
+    if (o.noise_target > 0.0 && o.spp <= 0) rs.spp = 0;  // the noise target (or --time) stops it
+    return rs;
+}
+
+// Runs the session to its end, with a progress bar on a terminal.
+void run_with_progress(RenderSession& session, const RenderSettings& rs, const RenderOptions& o) {
+    const bool show_progress = !o.quiet && stderr_is_terminal();
+    session.start();
+    while (session.running()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (!show_progress) continue;
+        RenderProgress p = session.progress();
+        double total_samples = static_cast<double>(rs.spp) * rs.width * rs.height;
+        double frac = rs.spp > 0 ? static_cast<double>(p.pixel_samples) / total_samples : 0.0;
+        if (o.time > 0.0) frac = std::max(frac, p.seconds / o.time);
+        double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
+        double eta = frac > 0 ? p.seconds * (1.0 - frac) / frac : -1.0;
+        draw_progress(frac, p.spp_done, rs.spp, mrays, eta);
+    }
+    session.wait();
+    if (show_progress) finish_progress();
+}
+
+// --stats: the render's figures as JSON, written through a temporary file and a rename.
+std::optional<std::string> write_stats(const RenderOptions& o, const std::string& output, const RenderScene& scene,
+                                       const Camera& camera, const RenderSession& session, const RenderSettings& rs,
+                                       double bake_seconds, bool use_bvh) {
+    const RenderProgress p = session.progress();
+    const FilmSnapshot snap = session.snapshot();
+    auto effects = scene.effects().names();
+    if (camera.has_depth_of_field()) effects.push_back("depth_of_field");
+    nlohmann::json j;
+    j["scene"] = o.scene;
+    j["output"] = output;
+    j["width"] = rs.width;
+    j["height"] = rs.height;
+    j["spp"] = snap.min_spp;
+    j["passes"] = p.passes;
+    j["mean_spp"] = snap.mean_spp;
+    j["estimated_rel_noise"] = estimate_noise(snap).rel_noise;
+    j["denoised"] = o.denoise;
+    j["seconds"] = p.seconds;
+    j["bake_seconds"] = bake_seconds;
+    j["bvh_build_seconds"] = scene.bvh_build_seconds();
+    j["rays"] = p.rays;
+    j["mrays_per_s"] = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
+    j["invalid_samples"] = p.invalid_samples;
+    j["invalid_sample_list"] = nlohmann::json::array();
+    for (const InvalidSample& s : session.invalid_samples())
+        j["invalid_sample_list"].push_back({{"x", s.x}, {"y", s.y}, {"sample", s.sample}});
+    j["effects"] = effects;
+    j["seed"] = rs.seed;
+    j["threads"] = rs.threads > 0 ? rs.threads : static_cast<int>(std::thread::hardware_concurrency());
+    j["max_bounces"] = rs.integrator.max_bounces;
+    j["triangles"] = scene.triangle_count();
+    j["spheres"] = scene.sphere_count();
+    j["lights"] = scene.lights().size();
+    j["sky_bake_seconds"] = scene.lighting().sky_bake_seconds;
+    j["bvh_nodes"] = scene.bvh_summary().nodes;
+    j["bvh"] = use_bvh;
+    std::string tmp = o.stats + ".tmp-ptcr";
+    {
+        std::ofstream f(tmp);
+        f << j.dump(2) << "\n";
+        if (!f) return o.stats + ": cannot write statistics";
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, o.stats, ec);
+    if (ec) return o.stats + ": " + ec.message();
+    return std::nullopt;
+}
 }  // namespace
 
 int run_render(const RenderOptions& o) {
@@ -113,13 +238,7 @@ int run_render(const RenderOptions& o) {
         return kExitUsage;
     };
     // Validate the command line before any work.
-    if (o.spp == 0 || o.spp < -1 || o.spp > 1000000000ll) return usage("--spp must be between 1 and 1e9");
-    if (o.time < 0.0 || !std::isfinite(o.time) || o.time > 1e7) return usage("--time must be a positive number of seconds");
-    if (o.width < 0 || o.width > kMaxSide || o.height < 0 || o.height > kMaxSide)
-        return usage("--width and --height must be between 1 and " + std::to_string(kMaxSide));
-    if (o.threads < 0 || o.threads > 4096) return usage("--threads must be between 0 (all) and 4096");
-    if (o.max_bounces < -1 || o.max_bounces > 100000) return usage("--max-bounces must be between 0 and 100000");
-    if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return usage("--exposure must be between -100 and 100 EV");
+    if (auto e = check_numbers(o)) return usage(*e);
     // Debug views show their values as they are; images are tone mapped.
     auto tonemap = parse_tonemap(!o.tonemap.empty() ? o.tonemap : o.debug_view.empty() ? "neutral" : "none");
     if (!tonemap) return usage("--tonemap must be one of none, reinhard, aces, neutral, agx");
@@ -156,64 +275,13 @@ int run_render(const RenderOptions& o) {
                              Vec3d(b.empty() ? Vec3(0.0f) : b.hi), &cam_error);
     if (!cam) return usage(cam_error);
 
-    // Image size: explicit values win; otherwise 720 high and the camera's aspect (or 4:3).
-    double aspect = cam->aspect > 0.0 ? cam->aspect : 4.0 / 3.0;
-    int w = o.width, h = o.height;
-    if (w == 0 && h == 0) {
-        h = desc->settings.height > 0 ? desc->settings.height : 720;
-        w = desc->settings.width > 0 ? desc->settings.width : static_cast<int>(std::lround(h * aspect));
-    } else if (w == 0) {
-        w = static_cast<int>(std::lround(h * aspect));
-    } else if (h == 0) {
-        h = static_cast<int>(std::lround(w / aspect));
-    }
-    w = std::clamp(w, 1, kMaxSide);
-    h = std::clamp(h, 1, kMaxSide);
+    const auto [w, h] = image_size(o, *desc, *cam);
     if (static_cast<long long>(w) * h > kMaxPixels) return usage("image too large (at most 64 Mpixels)");
-
-    RenderSettings rs;
-    rs.width = w;
-    rs.height = h;
-    if (o.spp > 0) rs.spp = static_cast<uint64_t>(o.spp);
-    else rs.spp = o.time > 0.0 ? 0 : static_cast<uint64_t>(desc->settings.spp > 0 ? desc->settings.spp : 64);
-    rs.time_limit = o.time;
-    rs.seed = o.seed;
-    rs.threads = o.threads;
-    rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc->settings.max_bounces;
-    static const std::pair<const char*, DebugView> kViews[] = {
-        {"normals", DebugView::ShadingNormal}, {"uv", DebugView::Uv}, {"front-back", DebugView::FrontBack},
-        {"depth", DebugView::Depth}, {"bvh-cost", DebugView::BvhCost}, {"wireframe", DebugView::Wireframe},
-        {"albedo", DebugView::Albedo}};
-    for (const auto& [name, view] : kViews)
-        if (o.debug_view == name) rs.integrator.debug_view = view;
-    rs.integrator.sampler = o.sampler.empty() ? desc->settings.sampler
-                            : o.sampler == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
-
-    rs.noise_target = o.noise_target;
-    rs.integrator.light_strategy = o.light_strategy == "bsdf"      ? LightStrategy::BsdfOnly
-                                   : o.light_strategy == "nee"     ? LightStrategy::NeeOnly
-                                   : o.light_strategy == "mixture" ? LightStrategy::Mixture
-                                                                   : LightStrategy::Mis;
-    rs.adaptive.enabled = o.adaptive;
-    if (o.noise_target > 0.0 && o.spp <= 0) rs.spp = 0;  // the noise target (or --time) stops it
+    const RenderSettings rs = render_settings(o, *desc, w, h);
 
     Camera camera(*cam, w, h);
     RenderSession session(scene, camera, rs);
-    const bool show_progress = !o.quiet && stderr_is_terminal();
-    session.start();
-    while (session.running()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        if (!show_progress) continue;
-        RenderProgress p = session.progress();
-        double total_samples = static_cast<double>(rs.spp) * w * h;
-        double frac = rs.spp > 0 ? static_cast<double>(p.pixel_samples) / total_samples : 0.0;
-        if (o.time > 0.0) frac = std::max(frac, p.seconds / o.time);
-        double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
-        double eta = frac > 0 ? p.seconds * (1.0 - frac) / frac : -1.0;
-        draw_progress(frac, p.spp_done, rs.spp, mrays, eta);
-    }
-    session.wait();
-    if (show_progress) finish_progress();
+    run_with_progress(session, rs, o);
 
     RenderProgress p = session.progress();
     FilmSnapshot snap = session.snapshot();
@@ -241,55 +309,11 @@ int run_render(const RenderOptions& o) {
         }
     }
     const double mrays = p.seconds > 0 ? static_cast<double>(p.rays) / p.seconds * 1e-6 : 0.0;
-    auto effects = scene->effects().names();
-    if (camera.has_depth_of_field()) effects.push_back("depth_of_field");
-
-    if (!o.stats.empty()) {
-        nlohmann::json j;
-        j["scene"] = o.scene;
-        j["output"] = output;
-        j["width"] = w;
-        j["height"] = h;
-        j["spp"] = snap.min_spp;
-        j["passes"] = p.passes;
-        j["mean_spp"] = snap.mean_spp;
-        j["estimated_rel_noise"] = estimate_noise(snap).rel_noise;
-        j["denoised"] = o.denoise;
-        j["seconds"] = p.seconds;
-        j["bake_seconds"] = bake_seconds;
-        j["bvh_build_seconds"] = scene->bvh_build_seconds();
-        j["rays"] = p.rays;
-        j["mrays_per_s"] = mrays;
-        j["invalid_samples"] = p.invalid_samples;
-        j["invalid_sample_list"] = nlohmann::json::array();
-        for (const InvalidSample& s : session.invalid_samples())
-            j["invalid_sample_list"].push_back({{"x", s.x}, {"y", s.y}, {"sample", s.sample}});
-        j["effects"] = effects;
-        j["seed"] = rs.seed;
-        j["threads"] = rs.threads > 0 ? rs.threads : static_cast<int>(std::thread::hardware_concurrency());
-        j["max_bounces"] = rs.integrator.max_bounces;
-        j["triangles"] = scene->triangle_count();
-        j["spheres"] = scene->sphere_count();
-        j["lights"] = scene->lights().size();
-        j["sky_bake_seconds"] = scene->lighting().sky_bake_seconds;
-        j["bvh_nodes"] = scene->bvh_summary().nodes;
-        j["bvh"] = bake.use_bvh;
-        std::string tmp = o.stats + ".tmp-ptcr";
-        {
-            std::ofstream f(tmp);
-            f << j.dump(2) << "\n";
-            if (!f) {
-                std::fprintf(stderr, "error: %s: cannot write statistics\n", o.stats.c_str());
-                return kExitFailure;
-            }
-        }
-        std::error_code ec;
-        std::filesystem::rename(tmp, o.stats, ec);
-        if (ec) {
-            std::fprintf(stderr, "error: %s: %s\n", o.stats.c_str(), ec.message().c_str());
+    if (!o.stats.empty())
+        if (auto err = write_stats(o, output, *scene, camera, session, rs, bake_seconds, bake.use_bvh)) {
+            std::fprintf(stderr, "error: %s\n", err->c_str());
             return kExitFailure;
         }
-    }
     if (!o.quiet) {
         std::printf("wrote %s  (%dx%d, %llu spp, %.2f s, %.2f Mrays/s", output.c_str(), w, h,
                     static_cast<unsigned long long>(snap.min_spp), p.seconds, mrays);
