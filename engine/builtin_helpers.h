@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the files that build the built-in scenes (not a public API).
+// Small helpers for the built-in scenes built in C++ (engine/builtin_seed_scenes.cpp; not a public API).
 #include <string>
 
 #include "engine/scene_desc.h"

@@ -34,12 +34,6 @@ void add_default_lighting(SceneDesc& s, Diagnostics& d, const std::string& spec,
     set_default_model_lighting(s);
     d.info({spec, 0}, "the scene has no lights: using a daylight sky and sun (--background replaces the sky with a constant colour)");
 }
-
-std::string known_builtins() {
-    std::string s;
-    for (const auto& b : builtin_scenes()) s += (s.empty() ? "" : ", ") + b.name;
-    return s;
-}
 }  // namespace
 
 void set_default_model_lighting(SceneDesc& s) {
@@ -78,14 +72,7 @@ void tag_mesh_sources(SceneDesc& scene, const std::string& file, int gltf_scene)
 
 LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
     LoadResult r;
-    if (spec.rfind(kBuiltinPrefix, 0) == 0) {
-        std::string name = spec.substr(kBuiltinPrefix.size());
-        r.scene = make_builtin_scene(name);
-        if (!r.scene)
-            r.diagnostics.error({spec, 0}, "unknown built-in scene '" + name +
-                                               "' (known: " + known_builtins() + ")");
-        return r;
-    }
+    if (spec.rfind(kBuiltinPrefix, 0) == 0) return load_builtin_scene(spec.substr(kBuiltinPrefix.size()));
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::path path(spec);

@@ -106,6 +106,69 @@ std::optional<SceneDesc> read_scene(Reader& rd, const json& root, const fs::path
     return s;
 }
 
+// Parses the text of a scene file called `path` (in diagnostics) into `r`.
+void load_text(LoadResult& r, const std::string& text, const std::string& path, const fs::path& dir) {
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+        r.diagnostics.error({path, 1}, "empty file (expected a JSON object with \"ptcr\": 1)");
+        return;
+    }
+    // A scene is a few levels deep; refuse absurd nesting before anything walks it (path
+    // bookkeeping grows with depth, so a hostile file would otherwise cost quadratic time).
+    {
+        constexpr int kMaxDepth = 256;
+        int depth = 0, line = 1;
+        bool in_string = false;
+        for (size_t i = 0; i < text.size(); ++i) {
+            char c = text[i];
+            if (c == '\n') ++line;
+            if (in_string) {
+                if (c == '\\') ++i;
+                else if (c == '"') in_string = false;
+                continue;
+            }
+            if (c == '"') in_string = true;
+            else if (c == '{' || c == '[') {
+                if (++depth > kMaxDepth) {
+                    r.diagnostics.error({path, line}, "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+                    return;
+                }
+            } else if (c == '}' || c == ']') {
+                --depth;
+            }
+        }
+    }
+    json root;
+    try {
+        root = json::parse(text);
+    } catch (const json::parse_error& e) {
+        // Strip nlohmann's "[json.exception.parse_error.101] parse error at line L, column
+        // C: " prefix: the line goes into the location.
+        std::string msg = e.what();
+        size_t colon = msg.find("column");
+        colon = colon == std::string::npos ? std::string::npos : msg.find(": ", colon);
+        if (colon != std::string::npos) msg = msg.substr(colon + 2);
+        r.diagnostics.error({path, line_of(text, e.byte)}, "invalid JSON: " + msg);
+        return;
+    } catch (const json::out_of_range& e) {
+        // A number too large for a double ("number overflow parsing '1e999'") carries no
+        // position: find the token in the text for its line.
+        std::string msg = e.what();
+        size_t q = msg.find("parsing '");
+        int line = 0;
+        if (q != std::string::npos) {
+            std::string token = msg.substr(q + 9, msg.rfind('\'') - q - 9);
+            size_t at = token.empty() ? std::string::npos : text.find(token);
+            if (at != std::string::npos) line = line_of(text, at + 1);
+        }
+        size_t bracket = msg.find("] ");
+        if (bracket != std::string::npos) msg = msg.substr(bracket + 2);
+        r.diagnostics.error({path, line}, "not a finite number: " + msg);
+        return;
+    }
+    Reader rd(path, text, r.diagnostics);
+    r.scene = read_scene(rd, root, dir);
+}
+
 }  // namespace
 
 LoadResult load_native_scene(const std::string& path) {
@@ -123,70 +186,22 @@ LoadResult load_native_scene(const std::string& path) {
         }
         std::stringstream buf;
         buf << in.rdbuf();
-        std::string text = buf.str();
-        if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
-            r.diagnostics.error({path, 1}, "empty file (expected a JSON object with \"ptcr\": 1)");
-            return r;
-        }
-        // A scene is a few levels deep; refuse absurd nesting before anything walks it (path
-        // bookkeeping grows with depth, so a hostile file would otherwise cost quadratic time).
-        {
-            constexpr int kMaxDepth = 256;
-            int depth = 0, line = 1;
-            bool in_string = false;
-            for (size_t i = 0; i < text.size(); ++i) {
-                char c = text[i];
-                if (c == '\n') ++line;
-                if (in_string) {
-                    if (c == '\\') ++i;
-                    else if (c == '"') in_string = false;
-                    continue;
-                }
-                if (c == '"') in_string = true;
-                else if (c == '{' || c == '[') {
-                    if (++depth > kMaxDepth) {
-                        r.diagnostics.error({path, line}, "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
-                        return r;
-                    }
-                } else if (c == '}' || c == ']') {
-                    --depth;
-                }
-            }
-        }
-        json root;
-        try {
-            root = json::parse(text);
-        } catch (const json::parse_error& e) {
-            // Strip nlohmann's "[json.exception.parse_error.101] parse error at line L, column
-            // C: " prefix: the line goes into the location.
-            std::string msg = e.what();
-            size_t colon = msg.find("column");
-            colon = colon == std::string::npos ? std::string::npos : msg.find(": ", colon);
-            if (colon != std::string::npos) msg = msg.substr(colon + 2);
-            r.diagnostics.error({path, line_of(text, e.byte)}, "invalid JSON: " + msg);
-            return r;
-        } catch (const json::out_of_range& e) {
-            // A number too large for a double ("number overflow parsing '1e999'") carries no
-            // position: find the token in the text for its line.
-            std::string msg = e.what();
-            size_t q = msg.find("parsing '");
-            int line = 0;
-            if (q != std::string::npos) {
-                std::string token = msg.substr(q + 9, msg.rfind('\'') - q - 9);
-                size_t at = token.empty() ? std::string::npos : text.find(token);
-                if (at != std::string::npos) line = line_of(text, at + 1);
-            }
-            size_t bracket = msg.find("] ");
-            if (bracket != std::string::npos) msg = msg.substr(bracket + 2);
-            r.diagnostics.error({path, line}, "not a finite number: " + msg);
-            return r;
-        }
-        Reader rd(path, text, r.diagnostics);
-        fs::path dir = fs::absolute(fs::path(path), ec).parent_path();
-        r.scene = read_scene(rd, root, dir);
+        load_text(r, buf.str(), path, fs::absolute(fs::path(path), ec).parent_path());
     } catch (const std::exception& e) {
         r.scene.reset();
         r.diagnostics.error({path, 0}, std::string("cannot load scene: ") + e.what());
+    }
+    return r;
+}
+
+LoadResult load_native_scene_text(const std::string& text, const std::string& file,
+                                  const std::string& dir) {
+    LoadResult r;
+    try {
+        load_text(r, text, file, fs::path(dir));
+    } catch (const std::exception& e) {
+        r.scene.reset();
+        r.diagnostics.error({file, 0}, std::string("cannot load scene: ") + e.what());
     }
     return r;
 }

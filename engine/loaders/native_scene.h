@@ -15,6 +15,12 @@ namespace ptcr {
 /// Never throws.
 LoadResult load_native_scene(const std::string& path);
 
+/// Loads a native scene from `text` (the contents of a file): as load_native_scene, with
+/// `file` naming it in diagnostics (e.g. "builtin:cornell" for an embedded scene) and model
+/// and image files resolved relative to the folder `dir`. Never throws.
+LoadResult load_native_scene_text(const std::string& text, const std::string& file,
+                                  const std::string& dir);
+
 /// Writes `scene` to `path` atomically (a temporary file renamed over the target, so a failure
 /// leaves an existing file untouched). Images whose name is an existing file are stored as
 /// paths relative to the saved file; other 8-bit images are embedded as base64 PNG data URIs;

@@ -59,6 +59,6 @@ if(PTCR_HAVE_VIEWER)
   # Ctrl+D, Ctrl+S, Ctrl+Z, Ctrl+S and Esc sent to the window (xdotool); the file follows.
   add_test(NAME viewer.save_keys
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/save_keys.sh $<TARGET_FILE:ptcr>
-                   ${PROJECT_SOURCE_DIR}/docs/scenes/sky-spheres.json chrome)
+                   ${PROJECT_SOURCE_DIR}/assets/scenes/sky-spheres.json chrome)
   set_tests_properties(viewer.save_keys PROPERTIES LABELS "viewer" SKIP_RETURN_CODE 77 TIMEOUT 150)
 endif()
