@@ -1,6 +1,7 @@
-# The viewer. ptcr_view_core is GL-free (render control, camera control) and always built, so
-# its unit tests run without a display; ptcr_ui (window, GL display, panels) needs GLFW,
-# libepoxy and Dear ImGui and is skipped, with a message, when they are missing.
+# The viewer. ptcr_view_core is GL-free and ImGui-free (render control, camera control, the
+# view state the panels edit, frame timing, messages) and always built, so its unit tests run
+# without a display; ptcr_panels (ImGui panels, no GL) and ptcr_ui (window, GL display, App) need
+# GLFW, libepoxy and Dear ImGui and are skipped, with a message, when they are missing.
 add_library(ptcr_view_core STATIC
   render_controller.cpp
   render_worker.cpp
@@ -8,6 +9,9 @@ add_library(ptcr_view_core STATIC
   camera_controller.cpp
   selection_mask.cpp
   thread_priority.cpp
+  view_state.cpp
+  frame_times.cpp
+  message_log.cpp
 )
 target_link_libraries(ptcr_view_core PUBLIC ptcr_renderer PRIVATE ptcr_warnings)
 
@@ -39,15 +43,15 @@ add_library(ptcr_ui STATIC
   app.cpp
   app_input.cpp
   app_menu.cpp
+  app_panels.cpp
   gl_display.cpp
   screenshot.cpp
   file_dialog.cpp
-  panels_render.cpp
-  panels_view.cpp
 )
 target_include_directories(ptcr_ui PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ptcr_ui PUBLIC ptcr_view_core ptcr_editor
   PRIVATE ptcr_warnings glfw PkgConfig::EPOXY PkgConfig::IMGUI PkgConfig::STB ${CMAKE_DL_LIBS})
-# The editor helper's scene panels (outline, inspector, material, lights, environment).
+# The panels: the scene panels (outline, inspector, material, lights, environment) and the
+# viewer's own (render, statistics, camera, display, controls, messages).
 add_subdirectory(panels)
 set(PTCR_HAVE_VIEWER ON PARENT_SCOPE)

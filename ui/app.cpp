@@ -33,38 +33,7 @@ bool same_camera(const CameraDesc& a, const CameraDesc& b) {
 }
 }  // namespace
 
-void FrameTimes::add(float work, float frame) {
-    all_work_ms.push_back(work);
-    work_ms.push_back(work);
-    frame_ms.push_back(frame);
-    while (work_ms.size() > 240) work_ms.pop_front();
-    while (frame_ms.size() > 240) frame_ms.pop_front();
-}
-std::string FrameTimes::summary() const {
-    if (all_work_ms.empty()) return "no frames";
-    std::vector<float> v = all_work_ms;
-    std::sort(v.begin(), v.end());
-    double sum = 0.0;
-    for (float x : v) sum += double(x);
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%zu frames: mean %.1f ms, median %.1f ms, 95%% %.1f ms, max %.1f ms", v.size(),
-                  sum / double(v.size()), double(v[v.size() / 2]), double(v[v.size() * 95 / 100]), double(v.back()));
-    return buf;
-}
-
-float FrameTimes::mean(const std::deque<float>& v) const {
-    if (v.empty()) return 0.0f;
-    float s = 0.0f;
-    for (float x : v) s += x;
-    return s / static_cast<float>(v.size());
-}
-float FrameTimes::max(const std::deque<float>& v) const {
-    float m = 0.0f;
-    for (float x : v) m = std::max(m, x);
-    return m;
-}
-
-App::App(const ViewerOptions& opt) : opt_(opt), ctrl_(5) { rs_.threads = opt.threads; }
+App::App(const ViewerOptions& opt) : opt_(opt), ctrl_(5) { view_.rs.threads = opt.threads; }
 
 App::~App() {
     if (window_) {
@@ -111,8 +80,8 @@ bool App::init(std::string* error) {
         if (!ImGui::GetIO().WantCaptureMouse) app_of(w)->on_scroll(dy);
     });
     // Sizes come from callbacks: querying them every frame is an X server round trip each.
-    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
-    glfwGetWindowSize(window_, &win_w_, &win_h_);
+    glfwGetFramebufferSize(window_, &size_.fb_w, &size_.fb_h);
+    glfwGetWindowSize(window_, &size_.win_w, &size_.win_h);
     glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_framebuffer_size(width, height); });
     glfwSetWindowSizeCallback(window_, [](GLFWwindow* w, int width, int height) { app_of(w)->on_window_size(width, height); });
     // Key presses are queued as events: a tap shorter than a frame still counts.
@@ -129,7 +98,7 @@ bool App::init(std::string* error) {
     SceneDesc empty;
     empty.name = "empty";
     replace_document(std::move(empty), std::string());
-    initial_load_ = true;
+    loads_.initial = true;
     start_load(opt_.scene, LoadJob::Mode::Replace);
     return true;
 }
@@ -137,26 +106,26 @@ bool App::init(std::string* error) {
 void App::replace_document(SceneDesc scene, const std::string& path, std::shared_ptr<const SceneDesc> render_copy) {
     const std::string title = "PTCR - " + (path.empty() ? scene.name : path);
     doc_ = std::make_unique<Document>(std::move(scene), path);
-    ++doc_generation_;
-    scene_dirty_ = true;
-    seen_version_ = ~uint64_t(0);
+    ++sync_.doc_generation;
+    sync_.scene_dirty = true;
+    sync_.seen_version = ~uint64_t(0);
     if (render_copy) {
         // The renderer gets the loader's copy now; the document's version 0 is what it shows.
-        seen_version_ = doc_->version();
+        sync_.seen_version = doc_->version();
         static_cast<void>(doc_->take_changes());
-        ctrl_.set_scene(std::move(render_copy), SceneVersion{doc_generation_, seen_version_}.key());
-        scene_dirty_ = false;
+        ctrl_.set_scene(std::move(render_copy), SceneVersion{sync_.doc_generation, sync_.seen_version}.key());
+        sync_.scene_dirty = false;
     }
     // The viewer camera: the scene's first camera, or one framing the scene.
     if (!doc_->scene().cameras.empty()) {
         cam_.reset(doc_->scene().cameras.front());
     } else {
         Aabb3d b = scene_world_bounds(doc_->scene());
-        const double aspect = win_h_ > 0 ? double(win_w_) / double(win_h_) : 1.6;
+        const double aspect = size_.aspect(1.6);
         cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0, aspect));
     }
-    if (doc_->scene().settings.max_bounces > 0) rs_.integrator.max_bounces = doc_->scene().settings.max_bounces;
-    rs_.integrator.sampler = doc_->scene().settings.sampler;
+    if (doc_->scene().settings.max_bounces > 0) view_.rs.integrator.max_bounces = doc_->scene().settings.max_bounces;
+    view_.rs.integrator.sampler = doc_->scene().settings.sampler;
     if (window_) glfwSetWindowTitle(window_, title.c_str());
 }
 
@@ -166,12 +135,10 @@ int App::run() {
         std::fprintf(stderr, "error: %s\n", error.c_str());
         return 1;
     }
-    t_start_ = t_last_frame_ = t_prev_frame_start_ = Clock::now();
+    clock_.start(Clock::now());
     bool screenshot_taken = false;
     while (!quit_) {
-        const auto t0 = Clock::now();
-        frame_dt_ = std::chrono::duration<double>(t0 - t_prev_frame_start_).count();
-        t_prev_frame_start_ = t0;
+        clock_.begin_frame(Clock::now());
         glfwPollEvents();
         if (glfwWindowShouldClose(window_)) {
             glfwSetWindowShouldClose(window_, GLFW_FALSE);
@@ -179,10 +146,9 @@ int App::run() {
         }
         frame();
         if (exit_code_ != 0) break;
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t_start_).count();
-        const bool exiting = opt_.exit_after > 0.0 && elapsed >= opt_.exit_after;
+        const bool exiting = opt_.exit_after > 0.0 && clock_.seconds_since_start(Clock::now()) >= opt_.exit_after;
         if (exiting && !opt_.screenshot.empty()) {
-            if (auto e = save_framebuffer_png(opt_.screenshot, fb_w_, fb_h_)) {
+            if (auto e = save_framebuffer_png(opt_.screenshot, size_.fb_w, size_.fb_h)) {
                 std::fprintf(stderr, "error: %s\n", e->c_str());
                 return 1;
             }
@@ -192,21 +158,18 @@ int App::run() {
         const auto t1 = Clock::now();
         if (exiting) break;
         // Frame-rate cap: sleep away the rest of the frame.
-        if (fps_cap_ > 0) {
-            auto next = t0 + std::chrono::microseconds(1000000 / fps_cap_);
+        if (view_.fps_cap > 0) {
+            auto next = clock_.frame_start + std::chrono::microseconds(1000000 / view_.fps_cap);
             if (next > Clock::now()) std::this_thread::sleep_until(next);
         }
-        const float work = std::chrono::duration<float, std::milli>(t1 - t0).count();
-        const float total = std::chrono::duration<float, std::milli>(Clock::now() - t_last_frame_).count();
-        t_last_frame_ = Clock::now();
-        if (++frames_ > 10) times_.add(work, total);  // the first frames compile shaders, build fonts
+        clock_.end_frame(t1, Clock::now());
     }
     if (exit_code_ != 0) return exit_code_;
     if (!opt_.quiet) {
         RenderStats s = ctrl_.stats();
         std::printf("viewer: UI frame work (after 10 warm-up frames; frame-rate cap %d) %s; last bake %.2f s; %llu spp, %.2f Mrays/s\n",
-                    fps_cap_, times_.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
-        if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), fb_w_, fb_h_);
+                    view_.fps_cap, clock_.times.summary().c_str(), s.last_bake_seconds, static_cast<unsigned long long>(s.spp), s.mrays_per_s);
+        if (screenshot_taken) std::printf("screenshot: %s (%dx%d)\n", opt_.screenshot.c_str(), size_.fb_w, size_.fb_h);
         const SceneDesc& sc = doc_->scene();
         const int sel = doc_->selected();
         static const char* kBackgrounds[] = {"constant", "map", "sky"};
@@ -214,20 +177,20 @@ int App::run() {
                     sc.objects.size(), sc.materials.size(), sc.lights.size(),
                     kBackgrounds[static_cast<int>(sc.background.kind)], sc.sun.enabled ? "on" : "off",
                     sel >= 0 ? sc.objects[static_cast<size_t>(sel)].name.c_str() : "none",
-                    outline_mask_ ? " (outlined)" : "");
-        if (outline_mask_)
-            std::printf("outline: %dx%d mask, traced in %.0f ms\n", outline_mask_->width, outline_mask_->height,
-                        outline_mask_->trace_ms);
+                    outline_.shown ? " (outlined)" : "");
+        if (outline_.shown)
+            std::printf("outline: %dx%d mask, traced in %.0f ms\n", outline_.shown->width, outline_.shown->height,
+                        outline_.shown->trace_ms);
     }
     return 0;
 }
 
 void App::frame() {
-    t_frame_begin_ = Clock::now();
+    const auto t_frame_begin = Clock::now();
     poll_load();
-    if (!startup_done_ && !initial_load_ && !load_) run_startup_actions();
-    if (startup_done_ && !select_done_ && !load_ && queued_loads_.empty()) {
-        select_done_ = true;
+    if (!loads_.startup_done && !loads_.initial && !loads_.job) run_startup_actions();
+    if (loads_.startup_done && !loads_.select_done && loads_.idle()) {
+        loads_.select_done = true;
         if (!opt_.select.empty()) {
             const auto& objs = doc_->scene().objects;
             auto it = std::find_if(objs.begin(), objs.end(), [&](const ObjectDesc& o) { return o.name == opt_.select; });
@@ -235,23 +198,15 @@ void App::frame() {
             else message("--select: no object named '" + opt_.select + "'", true);
         }
     }
-    const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin_).count();
+    const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_frame_begin).count();
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
 
-    const double now = std::chrono::duration<double>(Clock::now() - t_start_).count();
-    static_cast<void>(now);
-    if (!panels_.all_hidden) {
+    if (!view_.panels.all_hidden) {
         draw_menu();
-        if (panels_.render) panel_render();
-        if (panels_.stats) panel_stats();
-        if (panels_.camera) panel_camera();
-        if (panels_.display) panel_display();
-        panel_scene();
-        if (panels_.help) panel_help();
-        panel_messages();
+        draw_panels();
     }
     draw_modals();
     // An edit step left open by a widget closes once nothing is active, also when F1 hides
@@ -259,7 +214,7 @@ void App::frame() {
     close_idle_edit(*doc_);
     handle_keys();
     handle_mouse();
-    if (fly_mode_) fly_step(frame_dt_);
+    if (view_.fly_mode) fly_step(clock_.frame_dt);
     const auto t_sync = Clock::now();
     sync_render();
     const double sync_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_sync).count();
@@ -269,68 +224,69 @@ void App::frame() {
     auto tp0 = Clock::now();
     if (profile) glFinish();
     auto tp1 = Clock::now();
-    glViewport(0, 0, fb_w_, fb_h_);
+    glViewport(0, 0, size_.fb_w, size_.fb_h);
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
-    display_->draw(0, 0, fb_w_, fb_h_, disp_);
-    if (outline_mask_ && display_->has_image()) {
+    display_->draw(0, 0, size_.fb_w, size_.fb_h, view_.disp);
+    if (outline_.shown && display_->has_image()) {
         static const float orange[4] = {1.0f, 0.62f, 0.12f, 1.0f};
-        const auto& m = *outline_mask_;  // the outline lies within two pixels of the mask's rectangle
-        display_->draw_outline(0, 0, fb_w_, fb_h_, m.x0 - 2, m.y0 - 2, m.x1 + 2, m.y1 + 2, orange);
+        const auto& m = *outline_.shown;  // the outline lies within two pixels of the mask's rectangle
+        display_->draw_outline(0, 0, size_.fb_w, size_.fb_h, m.x0 - 2, m.y0 - 2, m.x1 + 2, m.y1 + 2, orange);
     }
     if (profile) glFinish();
     auto tp2 = Clock::now();
     ImGui::Render();
-    glViewport(0, 0, fb_w_, fb_h_);
+    glViewport(0, 0, size_.fb_w, size_.fb_h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (profile) {
         glFinish();
         auto tp3 = Clock::now();
         auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
         std::fprintf(stderr, "profile: ui %.1f ms (load pickup %.1f, scene sync and upload %.1f), image draw %.1f ms, imgui draw %.1f ms\n",
-                     ms(t_frame_begin_, tp1), load_ms, sync_ms, ms(tp1, tp2), ms(tp2, tp3));
+                     ms(t_frame_begin, tp1), load_ms, sync_ms, ms(tp1, tp2), ms(tp2, tp3));
     }
     static_cast<void>(tp0);
 }
 
 // Sends the current state to the render controller and picks up new images.
 void App::sync_render() {
-    if (doc_->version() != seen_version_) {
+    if (doc_->version() != sync_.seen_version) {
         ChangeKind k = doc_->take_changes();
-        const bool first = seen_version_ == ~uint64_t(0);
-        seen_version_ = doc_->version();
+        const bool first = sync_.seen_version == ~uint64_t(0);
+        sync_.seen_version = doc_->version();
         if (first || has_any(k, ChangeKind::Materials | ChangeKind::Transforms | ChangeKind::Geometry |
                                     ChangeKind::Lighting | ChangeKind::Settings))
-            scene_dirty_ = true;
+            sync_.scene_dirty = true;
     }
     // The copy handed to the bake costs time on this thread for big meshes (the dragon: tens
     // of ms), so while a bake is still pending only the newest version is sent afterwards.
-    if (scene_dirty_ && !ctrl_.bake_pending()) {
-        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()), SceneVersion{doc_generation_, seen_version_}.key());
-        scene_dirty_ = false;
+    if (sync_.scene_dirty && !ctrl_.bake_pending()) {
+        ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()),
+                        SceneVersion{sync_.doc_generation, sync_.seen_version}.key());
+        sync_.scene_dirty = false;
     }
-    if (autofocus_) autofocus();
+    if (view_.autofocus) autofocus();
     const CameraDesc c = cam_.camera();
-    if (!camera_sent_ || !same_camera(c, sent_camera_)) {
+    if (!sync_.camera_sent || !same_camera(c, sync_.sent_camera)) {
         static const bool trace = std::getenv("PTCR_VIEW_TRACE_CAMERA") != nullptr;
         if (trace)
             std::fprintf(stderr, "camera: eye %.6f %.6f %.6f target %.6f %.6f %.6f\n", c.position.x, c.position.y,
                          c.position.z, c.target.x, c.target.y, c.target.z);
         ctrl_.set_camera(c);
-        sent_camera_ = c;
-        camera_sent_ = true;
+        sync_.sent_camera = c;
+        sync_.camera_sent = true;
     }
-    const float s = std::clamp(resolution_scale_, 0.05f, 2.0f);
-    ctrl_.set_resolution(std::max(1, static_cast<int>(std::lround(fb_w_ * s))),
-                         std::max(1, static_cast<int>(std::lround(fb_h_ * s))));
-    ctrl_.set_settings(rs_);
-    ctrl_.set_paused(paused_);
+    const float s = std::clamp(view_.resolution_scale, 0.05f, 2.0f);
+    ctrl_.set_resolution(std::max(1, static_cast<int>(std::lround(size_.fb_w * s))),
+                         std::max(1, static_cast<int>(std::lround(size_.fb_h * s))));
+    ctrl_.set_settings(view_.rs);
+    ctrl_.set_paused(view_.paused);
 
     DisplayImage img = ctrl_.image();
-    if (img.film && img.serial != shown_serial_) {
+    if (img.film && img.serial != sync_.shown_serial) {
         display_->upload(*img.film);
-        shown_serial_ = img.serial;
-        shown_preview_ = img.preview;
+        sync_.shown_serial = img.serial;
+        sync_.shown_preview = img.preview;
     }
     update_outline();
 }
@@ -338,18 +294,18 @@ void App::sync_render() {
 // Asks the mask thread for the selection's mask in the current view (at half the framebuffer's
 // resolution) and uploads the newest one it finished. Never waits for it.
 void App::update_outline() {
-    int sel = show_outline_ ? doc_->selected() : -1;
+    int sel = view_.show_outline ? doc_->selected() : -1;
     auto scene = sel >= 0 ? ctrl_.baked_scene() : nullptr;
     // Half the framebuffer's resolution; a quarter while the view moves, so that the outline
     // keeps up with an orbit (coarser, like the render's preview).
     const CameraDesc view = cam_.camera();
-    if (!same_camera(view, outline_camera_)) {
-        outline_camera_ = view;
-        outline_camera_changed_ = Clock::now();
+    if (!same_camera(view, outline_.camera)) {
+        outline_.camera = view;
+        outline_.camera_changed = Clock::now();
     }
-    const bool moving = Clock::now() - outline_camera_changed_ < std::chrono::milliseconds(300);
-    int mw = std::max(1, fb_w_ / (moving ? 4 : 2)), mh = std::max(1, fb_h_ / (moving ? 4 : 2));
-    if (scene && !rs_.use_bvh) {
+    const bool moving = Clock::now() - outline_.camera_changed < std::chrono::milliseconds(300);
+    int mw = std::max(1, size_.fb_w / (moving ? 4 : 2)), mh = std::max(1, size_.fb_h / (moving ? 4 : 2));
+    if (scene && !view_.rs.use_bvh) {
         // Brute force tests every primitive per ray: keep the mask to ~3e8 tests, or go without.
         const double prims = double(scene->triangle_count() + scene->sphere_count()) + 1.0;
         const double shrink = std::sqrt(std::max(1.0, double(mw) * double(mh) * prims / 3e8));
@@ -357,27 +313,28 @@ void App::update_outline() {
         mh = static_cast<int>(mh / shrink);
         if (mw * mh < 4000) sel = -1;
     }
-    mask_.request(sel >= 0 ? scene : nullptr, view, std::max(1, mw), std::max(1, mh), sel);
-    auto m = mask_.result();
+    outline_.mask.request(sel >= 0 ? scene : nullptr, view, std::max(1, mw), std::max(1, mh), sel);
+    auto m = outline_.mask.result();
     // A mask of an object that is no longer selected (or of a deleted one) is not shown, nor one
     // of a view left more than a moment ago (orbiting a heavy mesh: the trace lags the camera).
     if (m && (m->object != sel || m->object >= static_cast<int>(doc_->scene().objects.size()))) m.reset();
     if (m && !same_camera(m->camera, view) && Clock::now() - m->requested > std::chrono::milliseconds(200))
         m.reset();
-    if (m != outline_mask_) {
+    if (m != outline_.shown) {
         if (m) display_->upload_mask(m->width, m->height, m->outline.data());
         else display_->upload_mask(0, 0, nullptr);
-        outline_mask_ = std::move(m);
+        outline_.shown = std::move(m);
     }
 }
 
 // The selection outline itself is drawn in GL from the mask (frame()); here only the name.
 void App::draw_overlay() {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    if (outline_mask_ && !outline_mask_->empty() && win_w_ > 0 && win_h_ > 0) {
-        const auto& m = *outline_mask_;
-        const float sx = static_cast<float>(win_w_) / static_cast<float>(m.width);
-        const float sy = static_cast<float>(win_h_) / static_cast<float>(m.height);
+    const float win_w = static_cast<float>(size_.win_w), win_h = static_cast<float>(size_.win_h);
+    if (outline_.shown && !outline_.shown->empty() && size_.win_w > 0 && size_.win_h > 0) {
+        const auto& m = *outline_.shown;
+        const float sx = win_w / static_cast<float>(m.width);
+        const float sy = win_h / static_cast<float>(m.height);
         const std::string& name = doc_->scene().objects[static_cast<size_t>(m.object)].name;
         const float x = std::max(4.0f, static_cast<float>(m.x0) * sx);
         const float y = std::max(22.0f, static_cast<float>(m.y0) * sy - 18.0f);
@@ -387,28 +344,20 @@ void App::draw_overlay() {
     // Until the first image of a new scene is shown, say why the view is empty or old.
     // (A scene version names its document: ui/scene_version.h; edits re-bake silently.)
     uint64_t baked_version = 0;
-    const bool baked_new = ctrl_.baked_scene(&baked_version) && SceneVersion::from_key(baked_version).generation == doc_generation_;
-    if ((load_ && load_->mode != LoadJob::Mode::Environment) || (!baked_new && !ctrl_.bake_diagnostics().has_errors())) {
-        const std::string what = load_ ? "loading " + std::filesystem::path(load_->path).filename().string() + " ..."
-                                       : std::string("preparing the scene ...");
+    const bool baked_new = ctrl_.baked_scene(&baked_version) && SceneVersion::from_key(baked_version).generation == sync_.doc_generation;
+    const std::optional<LoadJob>& load = loads_.job;
+    if ((load && load->mode != LoadJob::Mode::Environment) || (!baked_new && !ctrl_.bake_diagnostics().has_errors())) {
+        const std::string what = load ? "loading " + std::filesystem::path(load->path).filename().string() + " ..."
+                                      : std::string("preparing the scene ...");
         const ImVec2 size = ImGui::CalcTextSize(what.c_str());
-        const ImVec2 at(0.5f * (static_cast<float>(win_w_) - size.x), 0.5f * static_cast<float>(win_h_));
+        const ImVec2 at(0.5f * (win_w - size.x), 0.5f * win_h);
         dl->AddRectFilled(ImVec2(at.x - 10, at.y - 6), ImVec2(at.x + size.x + 10, at.y + size.y + 6), IM_COL32(0, 0, 0, 150), 4.0f);
         dl->AddText(at, IM_COL32(230, 230, 230, 255), what.c_str());
     }
-    if (shown_preview_) dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
-    if (fly_mode_)
-        dl->AddText(ImVec2(10.0f, static_cast<float>(win_h_) - 40.0f), IM_COL32(120, 220, 255, 230),
+    if (sync_.shown_preview) dl->AddText(ImVec2(10.0f, win_h - 22.0f), IM_COL32(255, 255, 255, 200), "preview");
+    if (view_.fly_mode)
+        dl->AddText(ImVec2(10.0f, win_h - 40.0f), IM_COL32(120, 220, 255, 230),
                     "FLY: WASD move, Space/Ctrl up/down, Shift fast, arrows or RMB drag look, Tab exits");
-}
-
-void App::message(const std::string& text, bool error) {
-    messages_.emplace_back(text, error);
-    last_message_time_ = Clock::now();
-    unread_error_ |= error;
-    if (messages_.size() > 50) messages_.erase(messages_.begin());
-    const bool tagged = text.rfind("error: ", 0) == 0 || text.rfind("warning: ", 0) == 0;
-    std::fprintf(stderr, "%s%s\n", error && !tagged ? "error: " : "", text.c_str());
 }
 
 int run_viewer(const ViewerOptions& options) {

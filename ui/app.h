@@ -1,63 +1,65 @@
 #pragma once
-// The viewer application: window, main loop, document, render controller, camera and panels.
-// Split over app.cpp (setup, frame loop, display), app_input.cpp (mouse, keyboard, picking,
-// dragging), app_menu.cpp (menu bar, dialogs, loading, saving, drops) and the panels_*.cpp.
+// The viewer application: the window, the main loop and the objects the frame ties together
+// (document, render controller, camera, GL display). The state is grouped by concern in
+// plain structs, each with its own header where it has behaviour:
+//   - ViewState, Panels (ui/view_state.h): what the render, camera and display panels edit;
+//   - FrameClock, FrameTimes (ui/frame_times.h): the loop's clock and the UI frame times;
+//   - MessageLog (ui/message_log.h): messages, when the Messages window shows them;
+//   - DragState, InputQueue (ui/app_input.h): mouse drags, queued scroll and key presses;
+//   - LoadState, DialogState (ui/app_menu.h): background loads and their queue, the dialogs;
+//   - RenderSync, OutlineState, WindowSize (below): what was sent to the renderer and shown.
+// The panels are free functions over that state (ui/panels/view_panels.h, scene_panels.h; no
+// App, no GL), which App calls and whose actions it carries out. App's code: app.cpp (setup,
+// frame loop, render sync, outline, overlay), app_input.cpp (mouse, keyboard, picking,
+// dragging), app_menu.cpp (menu bar, dialogs, loading, saving, drops), app_panels.cpp (which
+// panels are drawn, with what, and their actions).
 #include <chrono>
-#include <deque>
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "engine/editor/document.h"
-#include "engine/scene_loader.h"
-#include "renderer/image/image_io.h"
+#include "ui/app_input.h"
+#include "ui/app_menu.h"
 #include "ui/camera_controller.h"
-#include "ui/file_dialog.h"
+#include "ui/frame_times.h"
 #include "ui/gl_display.h"
+#include "ui/message_log.h"
 #include "ui/render_controller.h"
 #include "ui/scene_version.h"
 #include "ui/selection_mask.h"
+#include "ui/view_state.h"
 #include "ui/viewer.h"
 
 struct GLFWwindow;
 
 namespace ptcr::ui {
 
-/// Frame timings of the UI thread (milliseconds).
-struct FrameTimes {
-    std::deque<float> work_ms;   ///< CPU time of a frame before the swap, excluding the cap's sleep
-    std::deque<float> frame_ms;  ///< time between frames
-    std::vector<float> all_work_ms;  ///< every frame of the run, for the exit summary
-    void add(float work, float frame);
-    /// "mean M ms, median P50, 95% P95, max X" over every frame of the run.
-    std::string summary() const;
-    float mean(const std::deque<float>& v) const;
-    float max(const std::deque<float>& v) const;
+/// The window's sizes, from GLFW's callbacks (querying them each frame is an X round trip).
+struct WindowSize {
+    int fb_w = 0, fb_h = 0;    ///< framebuffer pixels (render and GL)
+    int win_w = 0, win_h = 0;  ///< window coordinates (mouse, ImGui)
+    /// win_w / win_h, or `fallback` while the height is 0.
+    double aspect(double fallback) const { return win_h > 0 ? double(win_w) / double(win_h) : fallback; }
 };
 
-struct Panels {
-    bool render = true, camera = false, display = true, stats = true;
-    bool outline = true, inspector = true, material = false, lights = false, environment = false;
-    bool help = false;
-    bool all_hidden = false;  ///< F1
+/// What the render controller was last sent, and which of its images is on screen.
+struct RenderSync {
+    uint64_t seen_version = ~uint64_t(0);  ///< the document version last looked at (~0: none yet)
+    uint64_t doc_generation = 0;           ///< documents opened so far (SceneVersion::generation)
+    bool scene_dirty = false;              ///< the document changed since the scene was last sent
+    uint64_t shown_serial = 0;             ///< DisplayImage::serial uploaded to the display
+    bool shown_preview = false;            ///< that image is a preview stage
+    CameraDesc sent_camera;
+    bool camera_sent = false;
 };
 
-/// A loaded scene plus, for Replace, the copy the renderer bakes (made on the loading thread:
-/// copying an 871k-triangle mesh takes a noticeable time).
-struct LoadedScene {
-    LoadResult result;
-    std::shared_ptr<const SceneDesc> render_copy;
-};
-
-/// A background load (scene or environment map).
-struct LoadJob {
-    enum class Mode { Replace, Import, Environment };
-    Mode mode = Mode::Replace;
-    std::string path;
-    std::future<LoadedScene> scene;
-    std::future<ImageLoadResult> image;
+/// The selection outline: its mask, traced off the UI thread, and the view it follows.
+struct OutlineState {
+    SelectionMask mask{5};
+    std::shared_ptr<const SelectionMaskImage> shown;  ///< uploaded to the display
+    CameraDesc camera;  ///< the view last seen by update_outline, and since when
+    std::chrono::steady_clock::time_point camera_changed;
 };
 
 class App {
@@ -70,14 +72,14 @@ public:
     void on_scroll(double dy);
     void on_drop(int count, const char** paths);
     void on_framebuffer_size(int w, int h) {
-        fb_w_ = w;
-        fb_h_ = h;
+        size_.fb_w = w;
+        size_.fb_h = h;
     }
     void on_window_size(int w, int h) {
-        win_w_ = w;
-        win_h_ = h;
+        size_.win_w = w;
+        size_.win_h = h;
     }
-    void on_key(int key, int mods) { key_presses_.push_back({key, mods}); }
+    void on_key(int key, int mods) { input_.key_presses.push_back({key, mods}); }
 
 private:
     bool init(std::string* error);
@@ -88,10 +90,13 @@ private:
 
     // app_input.cpp
     void handle_mouse();
+    void press_mouse(double mx, double my);
+    void release_click(double mx, double my, bool ctrl);
     void handle_keys();
     void fly_step(double dt);
     std::optional<SurfaceInteraction> pick(double px, double py, Ray* ray_out = nullptr) const;
     void frame_selection();
+    void frame_all();
     void autofocus();
 
     // app_menu.cpp
@@ -99,8 +104,8 @@ private:
     void draw_modals();
     /// Starts loading `path` in the background, or queues it behind the running load.
     void start_load(const std::string& path, LoadJob::Mode mode);
-    /// The drop dialog's answer for pending_drops_: Import adds them all; Replace replaces the
-    /// scene with the first and adds the others.
+    /// The drop dialog's answer for the pending drops: Import adds them all; Replace replaces
+    /// the scene with the first and adds the others.
     void answer_drop(LoadJob::Mode mode);
     /// After the first load: the command line's --drop files and --select (tests, scripts).
     void run_startup_actions();
@@ -115,86 +120,29 @@ private:
     void screenshot_render();
     void request_quit();
 
-    // panels_render.cpp / panels_view.cpp
-    void panel_render();
-    void panel_stats();
-    void panel_camera();
-    void panel_display();
-    void panel_denoise();  ///< panels_render.cpp: the Display panel's denoise section
-    void panel_help();
-    void panel_scene();
-    void panel_messages();
+    // app_panels.cpp: the panels of this frame (ui/panels/view_panels.h) and their actions.
+    void draw_panels();
 
-    void message(const std::string& text, bool error = false);
+    void message(const std::string& text, bool error = false) { messages_.add(text, error); }
 
     ViewerOptions opt_;
     GLFWwindow* window_ = nullptr;
+    WindowSize size_;
     std::unique_ptr<Document> doc_;
     RenderController ctrl_;
     CameraController cam_;
     std::unique_ptr<GlDisplay> display_;
-    DisplaySettings disp_;
-    ViewRenderSettings rs_;
-    float resolution_scale_ = 1.0f;
-    bool paused_ = false;
-    int fps_cap_ = 60;
-    bool autofocus_ = false;
-    bool fly_mode_ = false;
-    bool fly_collide_ = true;
-    bool show_outline_ = true;
-    SelectionMask mask_{5};  ///< the selection outline's mask, traced off the UI thread
-    std::shared_ptr<const SelectionMaskImage> outline_mask_;  ///< uploaded to display_
-    CameraDesc outline_camera_;  ///< the view last seen by update_outline, and since when
-    std::chrono::steady_clock::time_point outline_camera_changed_;
-    Panels panels_;
-
-    uint64_t seen_version_ = ~uint64_t(0);
-    uint64_t doc_generation_ = 0;  ///< documents opened so far (SceneVersion::generation)
-    bool scene_dirty_ = false;  ///< the document changed since the scene was last sent
-    uint64_t shown_serial_ = 0;
-    bool shown_preview_ = false;
-    CameraDesc sent_camera_;
-    bool camera_sent_ = false;
-    int fb_w_ = 0, fb_h_ = 0, win_w_ = 0, win_h_ = 0;
-    FrameTimes times_;
-    uint64_t frames_ = 0;
-    std::chrono::steady_clock::time_point t_start_, t_last_frame_, t_frame_begin_, t_prev_frame_start_;
-    double frame_dt_ = 0.0;  ///< seconds between the starts of the last two frames
-
-    // Mouse state.
-    enum class Drag { None, Pending, Orbit, Pan, Move, Look };
-    Drag drag_ = Drag::None;
-    int drag_button_ = -1;
-    double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
-    Mat4d drag_start_transform_{1.0};
-    Vec3d drag_pivot_{0.0};
-    bool drag_moved_object_ = false;
-    double scroll_ = 0.0;
-    struct KeyPress {
-        int key, mods;
-    };
-    std::vector<KeyPress> key_presses_;  ///< since the last frame
-
-    // Files and dialogs.
-    std::optional<LoadJob> load_;
-    std::deque<std::pair<std::string, LoadJob::Mode>> queued_loads_;  ///< behind load_
-    bool startup_done_ = false;  ///< run_startup_actions ran
-    bool select_done_ = false;   ///< --select applied (after the drops loaded)
-    std::vector<std::string> pending_drops_;      ///< scene files waiting for "add or replace"
-    std::vector<std::string> pending_env_drops_;  ///< maps dropped with them (load after them)
-    bool ask_drop_mode_ = false;
-    bool drop_dialog_open_ = false;
-    FileDialog file_dialog_;
-    enum class DialogPurpose { None, Open, Import, SaveAs, Environment };
-    DialogPurpose dialog_purpose_ = DialogPurpose::None;
-    bool ask_quit_ = false;
+    ViewState view_;
+    RenderSync sync_;
+    OutlineState outline_;
+    FrameClock clock_;
+    DragState drag_;
+    InputQueue input_;
+    LoadState loads_;
+    DialogState dialogs_;
+    MessageLog messages_;
     bool quit_ = false;
-    bool initial_load_ = false;  ///< the scene given on the command line is loading
     int exit_code_ = 0;
-    std::vector<std::pair<std::string, bool>> messages_;  ///< text, is_error
-    std::chrono::steady_clock::time_point last_message_time_;
-    bool unread_error_ = false;
-    std::string last_screenshot_;
 };
 
 }  // namespace ptcr::ui

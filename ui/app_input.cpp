@@ -17,29 +17,34 @@ namespace {
 constexpr double kClickSlop = 4.0;  // pixels a press may move and still count as a click
 }
 
-void App::on_scroll(double dy) { scroll_ += dy; }
+void App::on_scroll(double dy) { input_.scroll += dy; }
 
 std::optional<SurfaceInteraction> App::pick(double px, double py, Ray* ray_out) const {
     auto scene = ctrl_.baked_scene();
-    if (!scene || win_w_ <= 0 || win_h_ <= 0) return std::nullopt;
+    if (!scene || size_.win_w <= 0 || size_.win_h <= 0) return std::nullopt;
     CameraDesc c = cam_.camera();
     c.fstop = 0.0;  // the centre of the lens
     c.aperture_radius = 0.0;
-    Camera camera(c, win_w_, win_h_);
+    Camera camera(c, size_.win_w, size_.win_h);
     Ray ray = camera.generate_ray(static_cast<float>(px), static_cast<float>(py), Vec2(0.5f));
     if (ray_out) *ray_out = ray;
     return scene->intersect(ray);
 }
 
 void App::autofocus() {
-    auto hit = pick(0.5 * win_w_, 0.5 * win_h_);
+    auto hit = pick(0.5 * size_.win_w, 0.5 * size_.win_h);
     if (hit) cam_.focus_distance = std::max(1e-4, static_cast<double>(hit->t));
 }
 
 void App::frame_selection() {
     Aabb3d b = doc_->selected() >= 0 ? object_world_bounds(doc_->scene(), doc_->selected())
                                      : scene_world_bounds(doc_->scene());
-    if (!b.empty()) cam_.frame(b.lo, b.hi, win_h_ > 0 ? double(win_w_) / double(win_h_) : 1.0);
+    if (!b.empty()) cam_.frame(b.lo, b.hi, size_.aspect(1.0));
+}
+
+void App::frame_all() {
+    Aabb3d b = scene_world_bounds(doc_->scene());
+    if (!b.empty()) cam_.frame(b.lo, b.hi, size_.aspect(1.0));
 }
 
 void App::fly_step(double dt) {
@@ -58,7 +63,7 @@ void App::fly_step(double dt) {
     in.look_up = key(GLFW_KEY_UP);
     in.look_down = key(GLFW_KEY_DOWN);
     CollisionQuery collide;
-    if (fly_collide_) {
+    if (view_.fly_collide) {
         auto scene = ctrl_.baked_scene();
         if (scene)
             collide = [scene](const Vec3d& o, const Vec3d& d, double max_t) -> std::optional<double> {
@@ -75,114 +80,119 @@ void App::handle_mouse() {
     ImGuiIO& io = ImGui::GetIO();
     // The cursor as ImGui read it this frame (in window coordinates).
     const double mx = static_cast<double>(io.MousePos.x), my = static_cast<double>(io.MousePos.y);
-    const bool ctrl = io.KeyCtrl, shift = io.KeyShift, alt = io.KeyAlt;
 
-    if (scroll_ != 0.0) {
-        if (fly_mode_) cam_.fly_speed *= std::pow(1.25, scroll_);
-        else cam_.zoom(scroll_);
-        scroll_ = 0.0;
+    if (input_.scroll != 0.0) {
+        if (view_.fly_mode) cam_.fly_speed *= std::pow(1.25, input_.scroll);
+        else cam_.zoom(input_.scroll);
+        input_.scroll = 0.0;
     }
-
-    auto ndc = [&](double x, double y) {
-        return Vec2(static_cast<float>(2.0 * x / std::max(1, win_w_) - 1.0),
-                    static_cast<float>(1.0 - 2.0 * y / std::max(1, win_h_)));
-    };
-
-    if (drag_ == Drag::None) {
-        if (io.WantCaptureMouse) return;
-        for (int b : {0, 1, 2}) {
-            if (!ImGui::IsMouseClicked(b)) continue;
-            drag_button_ = b;
-            press_x_ = last_x_ = mx;
-            press_y_ = last_y_ = my;
-            drag_ = Drag::Pending;
-            if (fly_mode_ && b != 0) drag_ = Drag::Look;
-            else if (b == 2) drag_ = shift ? Drag::Pan : Drag::Orbit;  // Blender: MMB orbit, Shift+MMB pan
-            else if (b == 1) drag_ = Drag::Pan;
-            else if (alt) drag_ = Drag::Orbit;
-            else if (shift) drag_ = Drag::Pan;
-            else if (!ctrl && doc_->selected() >= 0) {
-                // Pressing on the selected object starts moving it.
-                Ray ray;
-                auto hit = pick(mx, my, &ray);
-                if (hit && hit->info.object == doc_->selected()) {
-                    drag_ = Drag::Move;
-                    drag_pivot_ = Vec3d(ray.o) + Vec3d(ray.d) * static_cast<double>(hit->t);
-                    drag_start_transform_ = doc_->scene().objects[static_cast<size_t>(doc_->selected())].transform;
-                    drag_moved_object_ = false;
-                }
-            }
-            break;
-        }
+    if (drag_.mode == DragState::Mode::None) {
+        if (!io.WantCaptureMouse) press_mouse(mx, my);
         return;
     }
 
-    const bool down = ImGui::IsMouseDown(drag_button_);
-    const double dx = mx - last_x_, dy = my - last_y_;
-    const double moved = std::hypot(mx - press_x_, my - press_y_);
-    last_x_ = mx;
-    last_y_ = my;
-    switch (drag_) {
-        case Drag::Pending:
-            if (moved > kClickSlop) drag_ = Drag::Orbit;  // LMB drag on the background orbits
+    auto ndc = [&](double x, double y) {
+        return Vec2(static_cast<float>(2.0 * x / std::max(1, size_.win_w) - 1.0),
+                    static_cast<float>(1.0 - 2.0 * y / std::max(1, size_.win_h)));
+    };
+    const bool down = ImGui::IsMouseDown(drag_.button);
+    const double dx = mx - drag_.last_x, dy = my - drag_.last_y;
+    const double moved = std::hypot(mx - drag_.press_x, my - drag_.press_y);
+    drag_.last_x = mx;
+    drag_.last_y = my;
+    using Mode = DragState::Mode;
+    switch (drag_.mode) {
+        case Mode::Pending:
+            if (moved > kClickSlop) drag_.mode = Mode::Orbit;  // LMB drag on the background orbits
             break;
-        case Drag::Orbit: cam_.orbit(dx, dy); break;
-        case Drag::Pan: cam_.pan(dx, dy, win_h_); break;
-        case Drag::Look: cam_.look(dx, dy); break;
-        case Drag::Move:
+        case Mode::Orbit: cam_.orbit(dx, dy); break;
+        case Mode::Pan: cam_.pan(dx, dy, size_.win_h); break;
+        case Mode::Look: cam_.look(dx, dy); break;
+        case Mode::Move:
             if (moved > 1.0 && doc_->selected() >= 0) {
-                const double aspect = double(std::max(1, win_w_)) / double(std::max(1, win_h_));
-                Mat4d t = drag_in_view_plane(drag_start_transform_, cam_.camera(), aspect, ndc(press_x_, press_y_),
-                                             ndc(mx, my), drag_pivot_);
-                doc_->set_object_transform(doc_->selected(), t, drag_moved_object_);
-                drag_moved_object_ = true;
+                const double aspect = double(std::max(1, size_.win_w)) / double(std::max(1, size_.win_h));
+                Mat4d t = drag_in_view_plane(drag_.start_transform, cam_.camera(), aspect,
+                                             ndc(drag_.press_x, drag_.press_y), ndc(mx, my), drag_.pivot);
+                doc_->set_object_transform(doc_->selected(), t, drag_.moved_object);
+                drag_.moved_object = true;
             }
             break;
-        case Drag::None: break;
+        case Mode::None: break;
     }
     if (!down) {
-        const bool click = moved <= kClickSlop && drag_button_ == 0 && (drag_ == Drag::Pending || drag_ == Drag::Move);
-        if (click) {
-            auto hit = pick(mx, my);
-            if (ctrl) {
-                // Ctrl+click focuses the lens on the point under the cursor.
-                if (hit) {
-                    Ray ray;
-                    pick(mx, my, &ray);
-                    const double along = static_cast<double>(hit->t) *
-                                         glm::dot(glm::normalize(Vec3d(ray.d)), cam_.forward());
-                    cam_.focus_distance = std::max(1e-4, along);
-                    autofocus_ = false;
-                }
-            } else {
-                const int obj = hit ? hit->info.object : -1;
-                doc_->select(obj < static_cast<int>(doc_->scene().objects.size()) ? obj : -1);
+        const bool click = moved <= kClickSlop && drag_.button == 0 && (drag_.mode == Mode::Pending || drag_.mode == Mode::Move);
+        if (click) release_click(mx, my, io.KeyCtrl);
+        drag_.release();
+    }
+}
+
+// A button pressed over the view (not over a panel) starts a drag: which one depends on the
+// button, the modifiers, fly mode and whether the press is on the selected object.
+void App::press_mouse(double mx, double my) {
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool ctrl = io.KeyCtrl, shift = io.KeyShift, alt = io.KeyAlt;
+    using Mode = DragState::Mode;
+    for (int b : {0, 1, 2}) {
+        if (!ImGui::IsMouseClicked(b)) continue;
+        drag_.press(b, mx, my, Mode::Pending);
+        if (view_.fly_mode && b != 0) drag_.mode = Mode::Look;
+        else if (b == 2) drag_.mode = shift ? Mode::Pan : Mode::Orbit;  // Blender: MMB orbit, Shift+MMB pan
+        else if (b == 1) drag_.mode = Mode::Pan;
+        else if (alt) drag_.mode = Mode::Orbit;
+        else if (shift) drag_.mode = Mode::Pan;
+        else if (!ctrl && doc_->selected() >= 0) {
+            // Pressing on the selected object starts moving it.
+            Ray ray;
+            auto hit = pick(mx, my, &ray);
+            if (hit && hit->info.object == doc_->selected()) {
+                drag_.mode = Mode::Move;
+                drag_.pivot = Vec3d(ray.o) + Vec3d(ray.d) * static_cast<double>(hit->t);
+                drag_.start_transform = doc_->scene().objects[static_cast<size_t>(doc_->selected())].transform;
+                drag_.moved_object = false;
             }
         }
-        drag_ = Drag::None;
-        drag_button_ = -1;
+        break;
+    }
+}
+
+// A left click (released within kClickSlop of the press): selects what is under the cursor,
+// or with Ctrl focuses the lens on it.
+void App::release_click(double mx, double my, bool ctrl) {
+    auto hit = pick(mx, my);
+    if (ctrl) {
+        // Ctrl+click focuses the lens on the point under the cursor.
+        if (hit) {
+            Ray ray;
+            pick(mx, my, &ray);
+            const double along = static_cast<double>(hit->t) * glm::dot(glm::normalize(Vec3d(ray.d)), cam_.forward());
+            cam_.focus_distance = std::max(1e-4, along);
+            view_.autofocus = false;
+        }
+    } else {
+        const int obj = hit ? hit->info.object : -1;
+        doc_->select(obj < static_cast<int>(doc_->scene().objects.size()) ? obj : -1);
     }
 }
 
 void App::handle_keys() {
     ImGuiIO& io = ImGui::GetIO();
-    std::vector<KeyPress> presses;
-    presses.swap(key_presses_);
+    std::vector<InputQueue::KeyPress> presses;
+    presses.swap(input_.key_presses);
     if (io.WantCaptureKeyboard) return;
-    for (const KeyPress& kp : presses) {
+    for (const InputQueue::KeyPress& kp : presses) {
         const bool ctrl = (kp.mods & GLFW_MOD_CONTROL) != 0, shift = (kp.mods & GLFW_MOD_SHIFT) != 0;
         const int k = kp.key;
         if (k == GLFW_KEY_ESCAPE) {
             // Esc backs out one level: fly mode, then the selection, then the viewer.
-            if (fly_mode_) fly_mode_ = false;
+            if (view_.fly_mode) view_.fly_mode = false;
             else if (doc_->selected() >= 0) doc_->select(-1);
             else request_quit();
         }
-        if (k == GLFW_KEY_F1) panels_.all_hidden = !panels_.all_hidden;
-        if (k == GLFW_KEY_TAB) fly_mode_ = !fly_mode_;
+        if (k == GLFW_KEY_F1) view_.panels.all_hidden = !view_.panels.all_hidden;
+        if (k == GLFW_KEY_TAB) view_.fly_mode = !view_.fly_mode;
         if (k == GLFW_KEY_F12) screenshot_render();
-        if (k == GLFW_KEY_P && !ctrl) paused_ = !paused_;
-        if (fly_mode_) continue;  // letters, Space and Ctrl drive the camera
+        if (k == GLFW_KEY_P && !ctrl) view_.paused = !view_.paused;
+        if (view_.fly_mode) continue;  // letters, Space and Ctrl drive the camera
         if (ctrl && k == GLFW_KEY_Z) {
             if (shift) doc_->redo();
             else doc_->undo();
@@ -191,15 +201,14 @@ void App::handle_keys() {
         if (ctrl && k == GLFW_KEY_D && doc_->selected() >= 0) doc_->duplicate_object(doc_->selected());
         if (ctrl && k == GLFW_KEY_S) {
             if (!saves_in_place(doc_->path()) || shift) {
-                dialog_purpose_ = DialogPurpose::SaveAs;
-                file_dialog_.open("Save scene as", {".json"}, true, save_as_default(doc_->path()));
+                dialogs_.browse(DialogState::Purpose::SaveAs, "Save scene as", {".json"}, true, save_as_default(doc_->path()));
             } else {
                 save_as(doc_->path());
             }
         }
         if (ctrl && k == GLFW_KEY_O) {
-            dialog_purpose_ = DialogPurpose::Open;
-            file_dialog_.open("Open scene", {".gltf", ".glb", ".obj", ".json", ".scn"}, false, doc_->path());
+            dialogs_.browse(DialogState::Purpose::Open, "Open scene", {".gltf", ".glb", ".obj", ".json", ".scn"}, false,
+                            doc_->path());
         }
         if (!ctrl && k == GLFW_KEY_F) frame_selection();
         if ((k == GLFW_KEY_DELETE || k == GLFW_KEY_X) && !ctrl && doc_->selected() >= 0)

@@ -33,22 +33,19 @@ void App::draw_menu() {
     if (!ImGui::BeginMainMenuBar()) return;
     if (ImGui::BeginMenu("File")) {
         if (ImGui::MenuItem("Open...", "Ctrl+O")) {
-            dialog_purpose_ = DialogPurpose::Open;
-            file_dialog_.open("Open scene", kSceneExts, false, doc_->path());
+            dialogs_.browse(DialogState::Purpose::Open, "Open scene", kSceneExts, false, doc_->path());
         }
         // Only native .json scenes are saved in place; an opened glTF / OBJ is saved as .json.
         if (ImGui::MenuItem("Save", "Ctrl+S", false, saves_in_place(doc_->path()))) save_as(doc_->path());
         if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) {
-            dialog_purpose_ = DialogPurpose::SaveAs;
-            file_dialog_.open("Save scene as (native .json)", {".json"}, true, save_as_default(doc_->path()));
+            dialogs_.browse(DialogState::Purpose::SaveAs, "Save scene as (native .json)", {".json"}, true,
+                            save_as_default(doc_->path()));
         }
         if (ImGui::MenuItem("Import (add to scene)...")) {
-            dialog_purpose_ = DialogPurpose::Import;
-            file_dialog_.open("Import into the scene", kSceneExts, false, doc_->path());
+            dialogs_.browse(DialogState::Purpose::Import, "Import into the scene", kSceneExts, false, doc_->path());
         }
         if (ImGui::MenuItem("Environment map...")) {
-            dialog_purpose_ = DialogPurpose::Environment;
-            file_dialog_.open("Environment map", kEnvExts, false, doc_->path());
+            dialogs_.browse(DialogState::Purpose::Environment, "Environment map", kEnvExts, false, doc_->path());
         }
         ImGui::Separator();
         if (ImGui::MenuItem("Screenshot (PNG + EXR)", "F12")) screenshot_render();
@@ -68,27 +65,28 @@ void App::draw_menu() {
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
-        ImGui::MenuItem("Render settings", nullptr, &panels_.render);
-        ImGui::MenuItem("Camera", nullptr, &panels_.camera);
-        ImGui::MenuItem("Display", nullptr, &panels_.display);
-        ImGui::MenuItem("Statistics", nullptr, &panels_.stats);
+        Panels& panels = view_.panels;
+        ImGui::MenuItem("Render settings", nullptr, &panels.render);
+        ImGui::MenuItem("Camera", nullptr, &panels.camera);
+        ImGui::MenuItem("Display", nullptr, &panels.display);
+        ImGui::MenuItem("Statistics", nullptr, &panels.stats);
         ImGui::Separator();
-        ImGui::MenuItem("Outline", nullptr, &panels_.outline);
-        ImGui::MenuItem("Object inspector", nullptr, &panels_.inspector);
-        ImGui::MenuItem("Material", nullptr, &panels_.material);
-        ImGui::MenuItem("Lights", nullptr, &panels_.lights);
-        ImGui::MenuItem("Sky, sun, background, fog", nullptr, &panels_.environment);
+        ImGui::MenuItem("Outline", nullptr, &panels.outline);
+        ImGui::MenuItem("Object inspector", nullptr, &panels.inspector);
+        ImGui::MenuItem("Material", nullptr, &panels.material);
+        ImGui::MenuItem("Lights", nullptr, &panels.lights);
+        ImGui::MenuItem("Sky, sun, background, fog", nullptr, &panels.environment);
         ImGui::Separator();
-        ImGui::MenuItem("Controls", nullptr, &panels_.help);
-        ImGui::MenuItem("Selection outline", nullptr, &show_outline_);
+        ImGui::MenuItem("Controls", nullptr, &panels.help);
+        ImGui::MenuItem("Selection outline", nullptr, &view_.show_outline);
         ImGui::Separator();
-        if (ImGui::MenuItem("Hide all panels", "F1")) panels_.all_hidden = true;
-        if (ImGui::MenuItem("Fly mode", "Tab", fly_mode_)) fly_mode_ = !fly_mode_;
+        if (ImGui::MenuItem("Hide all panels", "F1")) panels.all_hidden = true;
+        if (ImGui::MenuItem("Fly mode", "Tab", view_.fly_mode)) view_.fly_mode = !view_.fly_mode;
         ImGui::EndMenu();
     }
     // First-time users look for the controls under Help.
     if (ImGui::BeginMenu("Help")) {
-        ImGui::MenuItem("Mouse and keyboard controls", nullptr, &panels_.help);
+        ImGui::MenuItem("Mouse and keyboard controls", nullptr, &view_.panels.help);
         ImGui::TextDisabled("LMB drag: orbit, RMB drag: pan, wheel: zoom, click: select");
         ImGui::EndMenu();
     }
@@ -97,24 +95,25 @@ void App::draw_menu() {
     ImGui::TextDisabled("%s%s  %llu spp  %.1f fps", doc_->dirty() ? "unsaved changes  " : "",
                         s.baking ? "baking..." : (s.paused ? "paused" : (s.finished ? "done" : "rendering")),
                         static_cast<unsigned long long>(s.spp),
-                        double(1000.0f / std::max(1e-3f, times_.mean(times_.frame_ms))));
+                        double(1000.0f / std::max(1e-3f, clock_.times.mean(clock_.times.frame_ms))));
     ImGui::EndMainMenuBar();
 }
 
 void App::draw_modals() {
-    if (auto path = file_dialog_.draw()) {
-        switch (dialog_purpose_) {
-            case DialogPurpose::Open: start_load(*path, LoadJob::Mode::Replace); break;
-            case DialogPurpose::Import: start_load(*path, LoadJob::Mode::Import); break;
-            case DialogPurpose::Environment: start_load(*path, LoadJob::Mode::Environment); break;
-            case DialogPurpose::SaveAs: save_as(*path); break;
-            case DialogPurpose::None: break;
+    using Purpose = DialogState::Purpose;
+    if (auto path = dialogs_.file.draw()) {
+        switch (dialogs_.purpose) {
+            case Purpose::Open: start_load(*path, LoadJob::Mode::Replace); break;
+            case Purpose::Import: start_load(*path, LoadJob::Mode::Import); break;
+            case Purpose::Environment: start_load(*path, LoadJob::Mode::Environment); break;
+            case Purpose::SaveAs: save_as(*path); break;
+            case Purpose::None: break;
         }
-        dialog_purpose_ = DialogPurpose::None;
+        dialogs_.purpose = Purpose::None;
     }
-    if (ask_quit_) {
+    if (dialogs_.ask_quit) {
         ImGui::OpenPopup("Unsaved changes");
-        ask_quit_ = false;
+        dialogs_.ask_quit = false;
     }
     if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
         ImGui::Text("The scene has unsaved changes. Quit anyway?");
@@ -128,15 +127,15 @@ void App::draw_modals() {
         if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
         ImGui::EndPopup();
     }
-    if (ask_drop_mode_) {
+    if (dialogs_.ask_drop_mode) {
         ImGui::OpenPopup("Dropped scene");
-        ask_drop_mode_ = false;
-        drop_dialog_open_ = true;
+        dialogs_.ask_drop_mode = false;
+        dialogs_.drop_dialog_open = true;
     }
     if (ImGui::BeginPopupModal("Dropped scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        for (const std::string& p : pending_drops_) ImGui::TextUnformatted(p.c_str());
-        for (const std::string& p : pending_env_drops_) ImGui::TextDisabled("then the environment map %s", p.c_str());
-        ImGui::TextUnformatted(pending_drops_.size() > 1 ? "Add them to the current scene, or replace the scene (with the first, adding the others)?"
+        for (const std::string& p : dialogs_.pending_drops) ImGui::TextUnformatted(p.c_str());
+        for (const std::string& p : dialogs_.pending_env_drops) ImGui::TextDisabled("then the environment map %s", p.c_str());
+        ImGui::TextUnformatted(dialogs_.pending_drops.size() > 1 ? "Add them to the current scene, or replace the scene (with the first, adding the others)?"
                                               : "Add it to the current scene, or replace the scene?");
         bool done = false;
         if (ImGui::Button("Add to scene")) {
@@ -150,28 +149,28 @@ void App::draw_modals() {
         }
         ImGui::SameLine();
         if (ImGui::Button("Cancel")) {
-            pending_drops_.clear();
-            pending_env_drops_.clear();
+            dialogs_.pending_drops.clear();
+            dialogs_.pending_env_drops.clear();
             done = true;
         }
         if (done) {
             ImGui::CloseCurrentPopup();
-            drop_dialog_open_ = false;
+            dialogs_.drop_dialog_open = false;
         }
         ImGui::EndPopup();
     }
 }
 
 void App::answer_drop(LoadJob::Mode mode) {
-    for (size_t i = 0; i < pending_drops_.size(); ++i)
-        start_load(pending_drops_[i], i == 0 ? mode : LoadJob::Mode::Import);
-    for (const std::string& p : pending_env_drops_) start_load(p, LoadJob::Mode::Environment);
-    pending_drops_.clear();
-    pending_env_drops_.clear();
+    for (size_t i = 0; i < dialogs_.pending_drops.size(); ++i)
+        start_load(dialogs_.pending_drops[i], i == 0 ? mode : LoadJob::Mode::Import);
+    for (const std::string& p : dialogs_.pending_env_drops) start_load(p, LoadJob::Mode::Environment);
+    dialogs_.pending_drops.clear();
+    dialogs_.pending_env_drops.clear();
 }
 
 void App::request_quit() {
-    if (doc_ && doc_->dirty()) ask_quit_ = true;
+    if (doc_ && doc_->dirty()) dialogs_.ask_quit = true;
     else quit_ = true;
 }
 
@@ -179,24 +178,24 @@ void App::request_quit() {
 // environment maps dropped with them load after them (a replaced scene keeps the map), alone
 // at once. Anything else is reported and ignored.
 void App::on_drop(int count, const char** paths) {
-    if (!ask_drop_mode_ && !drop_dialog_open_) {
-        pending_drops_.clear();  // a new drop
-        pending_env_drops_.clear();
+    if (!dialogs_.ask_drop_mode && !dialogs_.drop_dialog_open) {
+        dialogs_.pending_drops.clear();  // a new drop
+        dialogs_.pending_env_drops.clear();
     }
     for (int i = 0; i < count; ++i) {
         std::string p = paths[i];
-        if (has_ext(kEnvExts, p)) pending_env_drops_.push_back(p);
-        else if (has_ext(kSceneExts, p)) pending_drops_.push_back(p);
+        if (has_ext(kEnvExts, p)) dialogs_.pending_env_drops.push_back(p);
+        else if (has_ext(kSceneExts, p)) dialogs_.pending_drops.push_back(p);
         else message(p + ": not a scene (.gltf .glb .obj .json .scn) or environment map (.hdr .exr); ignored", true);
     }
-    if (pending_drops_.empty()) answer_drop(LoadJob::Mode::Import);  // only maps: no question
+    if (dialogs_.pending_drops.empty()) answer_drop(LoadJob::Mode::Import);  // only maps: no question
     else if (opt_.drop_answer == "add") answer_drop(LoadJob::Mode::Import);
     else if (opt_.drop_answer == "replace") answer_drop(LoadJob::Mode::Replace);
-    else ask_drop_mode_ = true;
+    else dialogs_.ask_drop_mode = true;
 }
 
 void App::run_startup_actions() {
-    startup_done_ = true;
+    loads_.startup_done = true;
     if (!opt_.drop.empty()) {
         std::vector<const char*> paths;
         for (const std::string& p : opt_.drop) paths.push_back(p.c_str());
@@ -205,9 +204,9 @@ void App::run_startup_actions() {
 }
 
 void App::start_load(const std::string& path, LoadJob::Mode mode) {
-    if (load_) {
-        queued_loads_.emplace_back(path, mode);
-        message("queued " + path + " (after " + load_->path + ")");
+    if (loads_.job) {
+        loads_.queued.emplace_back(path, mode);
+        message("queued " + path + " (after " + loads_.job->path + ")");
         return;
     }
     LoadJob job;
@@ -222,19 +221,20 @@ void App::start_load(const std::string& path, LoadJob::Mode mode) {
                 out.render_copy = std::make_shared<const SceneDesc>(*out.result.scene);
             return out;
         });
-    load_ = std::move(job);
+    loads_.job = std::move(job);
     message("loading " + path + " ...");
 }
 
 // Picks up a finished background load. A failed load leaves the current scene untouched.
 void App::poll_load() {
-    if (!load_) return;
+    if (!loads_.job) return;
+    std::optional<LoadJob>& job = loads_.job;
     auto ready = [](auto& f) { return f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; };
-    if (load_->mode == LoadJob::Mode::Environment) {
-        if (!ready(load_->image)) return;
-        ImageLoadResult r = load_->image.get();
+    if (job->mode == LoadJob::Mode::Environment) {
+        if (!ready(job->image)) return;
+        ImageLoadResult r = job->image.get();
         if (!r.image) {
-            message(load_->path + ": " + r.error, true);
+            message(job->path + ": " + r.error, true);
         } else {
             doc_->begin_edit("Environment map");
             SceneDesc& s = doc_->scene_for_edit();
@@ -243,44 +243,44 @@ void App::poll_load() {
                 s.sun.enabled = false;
                 message("the default sun is off: the environment map lights the scene (Environment panel: Sun)");
             }
-            r.image->name = load_->path;
+            r.image->name = job->path;
             s.background.kind = BackgroundDesc::Kind::Map;
             s.background.image = s.add_image(std::move(*r.image));
-            s.background.path = load_->path;
+            s.background.path = job->path;
             if (s.background.color == Vec3(0.0f)) s.background.color = Vec3(1.0f);
             doc_->end_edit(ChangeKind::Lighting);
-            message("environment map " + load_->path);
+            message("environment map " + job->path);
         }
-        load_.reset();
+        job.reset();
         start_queued_load();
         return;
     }
-    if (!ready(load_->scene)) return;
-    LoadedScene loaded = load_->scene.get();
+    if (!ready(job->scene)) return;
+    LoadedScene loaded = job->scene.get();
     LoadResult& r = loaded.result;
     // Notes too: "no lights: using a daylight sky" tells why the model looks as it does.
     for (const Diagnostic& d : r.diagnostics.all()) message(format_diagnostic(d), d.severity == Severity::Error);
     if (!r.scene) {
-        message(load_->path + ": not loaded; the current scene is unchanged", true);
-        if (initial_load_) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
-    } else if (load_->mode == LoadJob::Mode::Import) {
+        message(job->path + ": not loaded; the current scene is unchanged", true);
+        if (loads_.initial) exit_code_ = 1;  // `ptcr view BAD-FILE` fails like `ptcr render`
+    } else if (job->mode == LoadJob::Mode::Import) {
         const std::string placed = fit_import(*r.scene);
         auto added = doc_->import_scene(std::move(*r.scene));
-        message("imported " + std::to_string(added.size()) + " objects from " + load_->path + placed);
+        message("imported " + std::to_string(added.size()) + " objects from " + job->path + placed);
     } else {
-        const bool builtin = load_->path.rfind("builtin:", 0) == 0;
-        replace_document(std::move(*r.scene), builtin ? std::string() : load_->path, std::move(loaded.render_copy));
-        message("opened " + load_->path);
+        const bool builtin = job->path.rfind("builtin:", 0) == 0;
+        replace_document(std::move(*r.scene), builtin ? std::string() : job->path, std::move(loaded.render_copy));
+        message("opened " + job->path);
     }
-    initial_load_ = false;
-    load_.reset();
+    loads_.initial = false;
+    job.reset();
     start_queued_load();
 }
 
 void App::start_queued_load() {
-    if (load_ || queued_loads_.empty()) return;
-    auto [path, mode] = queued_loads_.front();
-    queued_loads_.pop_front();
+    if (loads_.job || loads_.queued.empty()) return;
+    auto [path, mode] = loads_.queued.front();
+    loads_.queued.pop_front();
     start_load(path, mode);
 }
 
@@ -327,7 +327,7 @@ void App::screenshot_render() {
         return;
     }
     std::string written;
-    if (auto e = save_render(*img.film, disp_, ".", &written)) message(*e, true);
+    if (auto e = save_render(*img.film, view_.disp, ".", &written)) message(*e, true);
     else message("screenshot: " + written);
 }
 

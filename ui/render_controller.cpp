@@ -12,13 +12,9 @@
 
 namespace ptcr::ui {
 
-namespace {
-// Settings that change what the accumulated image converges to (or how its samples are drawn).
 bool same_content(const ViewRenderSettings& a, const ViewRenderSettings& b) {
-    return a.integrator == b.integrator && a.use_bvh == b.use_bvh && a.seed == b.seed &&
-           a.adaptive == b.adaptive;
+    return a.integrator == b.integrator && a.use_bvh == b.use_bvh && a.seed == b.seed && a.adaptive == b.adaptive;
 }
-}  // namespace
 
 double relative_standard_error(const FilmSnapshot& film) { return estimate_noise(film).rel_noise; }
 

@@ -49,6 +49,11 @@ struct ViewRenderSettings {
     bool operator==(const ViewRenderSettings&) const = default;
 };
 
+/// False when a change from `a` to `b` changes what the accumulated image converges to (or how
+/// its samples are drawn): the integrator, BVH use, seed or adaptive sampling. Such a change
+/// restarts rendering; any other continues the accumulation.
+bool same_content(const ViewRenderSettings& a, const ViewRenderSettings& b);
+
 /// The image on screen: the newest completed pass of the current (or last) render.
 struct DisplayImage {
     std::shared_ptr<const FilmSnapshot> film;  ///< may be smaller than the view (preview)

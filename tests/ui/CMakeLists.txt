@@ -2,7 +2,8 @@
 # shader comparison and the screenshot test need the viewer build and run under xvfb-run
 # (skipped, exit 77, when it is missing).
 include(Catch)
-add_executable(ptcr_viewer_tests ../main.cpp test_render_controller.cpp test_render_accuracy.cpp test_camera_controller.cpp test_selection_mask.cpp)
+add_executable(ptcr_viewer_tests ../main.cpp test_render_controller.cpp test_render_accuracy.cpp test_camera_controller.cpp test_selection_mask.cpp
+               test_view_state.cpp)
 target_link_libraries(ptcr_viewer_tests PRIVATE ptcr_view_core ptcr_editor Catch2::Catch2 ptcr_warnings)
 catch_discover_tests(ptcr_viewer_tests PROPERTIES LABELS "viewer;unit")
 

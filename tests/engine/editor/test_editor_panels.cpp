@@ -15,39 +15,13 @@
 #include "engine/material_slots.h"
 #include "ui/panels/edit_widgets.h"
 #include "ui/panels/scene_panels.h"
+#include "tests/ui/headless_imgui.h"
 
 using namespace ptcr;
 using namespace ptcr::ui;
+using ptcr::ui::test::HeadlessImGui;
 
 namespace {
-
-class HeadlessImGui {
-public:
-    HeadlessImGui() {
-        ImGui::CreateContext();
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(1600, 1000);
-        io.IniFilename = nullptr;
-        io.DeltaTime = 1.0f / 60.0f;
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // builds the font atlas
-    }
-    ~HeadlessImGui() { ImGui::DestroyContext(); }
-    HeadlessImGui(const HeadlessImGui&) = delete;
-    HeadlessImGui& operator=(const HeadlessImGui&) = delete;
-
-    void frame(const std::function<void()>& draw) {
-        ImGui::NewFrame();
-        draw();
-        ImGui::Render();
-    }
-    void mouse(float x, float y, bool down) {
-        ImGuiIO& io = ImGui::GetIO();
-        io.MousePos = ImVec2(x, y);
-        io.MouseDown[0] = down;
-    }
-};
 
 /// Opens every collapsing header and tree node of the panels (their open state lives in the
 /// windows' ImGui storage, keyed like the panels key them), so that drawing reaches every widget.
