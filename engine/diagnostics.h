@@ -1,9 +1,17 @@
 #pragma once
 // Errors and warnings about input, as data: a loader never exits or throws across its API.
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace ptcr {
+
+/// The outcome of an action that produces nothing but can fail with one message (writing a
+/// file, creating a window): empty on success, else the message, naming the file when there is
+/// one. The project's three shapes of failure (docs/architecture.md, "Conventions"): input files give
+/// Diagnostics with FileLoc in a result struct (LoadResult, ImageLoadResult); actions give a
+/// Failure; a value that may be missing is a std::optional of the value (never of the message).
+using Failure = std::optional<std::string>;
 
 enum class Severity { Info, Warning, Error };
 

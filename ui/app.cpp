@@ -46,11 +46,10 @@ App::~App() {
     glfwTerminate();
 }
 
-bool App::init(std::string* error) {
+Failure App::init() {
     glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
     if (!glfwInit()) {
-        *error = "cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run)";
-        return false;
+        return std::string("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run)");
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -59,8 +58,7 @@ bool App::init(std::string* error) {
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
     window_ = glfwCreateWindow(opt_.width, opt_.height, "PTCR", nullptr, nullptr);
     if (!window_) {
-        *error = "cannot create an OpenGL 3.3 core window";
-        return false;
+        return std::string("cannot create an OpenGL 3.3 core window");
     }
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(0);  // the frame-rate cap paces the loop
@@ -92,7 +90,7 @@ bool App::init(std::string* error) {
     glfwSetDropCallback(window_, [](GLFWwindow* w, int n, const char** paths) { app_of(w)->on_drop(n, paths); });
 
     display_ = std::make_unique<GlDisplay>();
-    if (!display_->init(error)) return false;
+    if (Failure f = display_->init()) return f;
 
     // The first scene loads in the background like any other: the window answers at once.
     SceneDesc empty;
@@ -100,7 +98,7 @@ bool App::init(std::string* error) {
     replace_document(std::move(empty), std::string());
     loads_.initial = true;
     start_load(opt_.scene, LoadJob::Mode::Replace);
-    return true;
+    return std::nullopt;
 }
 
 void App::replace_document(SceneDesc scene, const std::string& path, std::shared_ptr<const SceneDesc> render_copy) {
@@ -130,9 +128,8 @@ void App::replace_document(SceneDesc scene, const std::string& path, std::shared
 }
 
 int App::run() {
-    std::string error;
-    if (!init(&error)) {
-        std::fprintf(stderr, "error: %s\n", error.c_str());
+    if (Failure f = init()) {
+        std::fprintf(stderr, "error: %s\n", f->c_str());
         return 1;
     }
     clock_.start(Clock::now());

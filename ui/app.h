@@ -82,7 +82,7 @@ public:
     void on_key(int key, int mods) { input_.key_presses.push_back({key, mods}); }
 
 private:
-    bool init(std::string* error);
+    Failure init();
     void frame();
     void sync_render();
     void draw_overlay();

@@ -83,11 +83,12 @@ GlDisplay::~GlDisplay() {
     if (program_) glDeleteProgram(program_);
 }
 
-bool GlDisplay::init(std::string* error) {
-    program_ = link_program(shaders::k_display_frag, "display.frag", error);
-    if (!program_) return false;
-    outline_program_ = link_program(shaders::k_outline_frag, "outline.frag", error);
-    if (!outline_program_) return false;
+Failure GlDisplay::init() {
+    std::string error;
+    program_ = link_program(shaders::k_display_frag, "display.frag", &error);
+    if (!program_) return error;
+    outline_program_ = link_program(shaders::k_outline_frag, "outline.frag", &error);
+    if (!outline_program_) return error;
     loc_film_ = glGetUniformLocation(program_, "u_film");
     loc_exposure_ = glGetUniformLocation(program_, "u_exposure");
     loc_tonemap_ = glGetUniformLocation(program_, "u_tonemap");
@@ -102,7 +103,7 @@ bool GlDisplay::init(std::string* error) {
     glGenTextures(1, &mask_);
     glBindTexture(GL_TEXTURE_2D, mask_);
     texture_params(GL_LINEAR);
-    return true;
+    return std::nullopt;
 }
 
 void GlDisplay::upload_mask(int width, int height, const uint8_t* mask) {

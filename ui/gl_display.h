@@ -5,6 +5,7 @@
 // it from a mask texture (shaders/outline.frag).
 #include <cstdint>
 
+#include "engine/diagnostics.h"
 #include "renderer/session/film.h"
 #include "renderer/image/image_io.h"
 
@@ -18,7 +19,7 @@ public:
     GlDisplay& operator=(const GlDisplay&) = delete;
 
     /// Compiles the shaders (needs a current GL 3.3 context). Returns false and fills `error`.
-    bool init(std::string* error);
+    Failure init();
     /// Uploads a film (any size; reallocates the texture when the size changes).
     void upload(const FilmSnapshot& film);
     /// Uploads raw RGB floats (tests).

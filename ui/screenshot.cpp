@@ -10,7 +10,7 @@
 
 namespace ptcr::ui {
 
-std::optional<std::string> save_framebuffer_png(const std::string& path, int width, int height) {
+Failure save_framebuffer_png(const std::string& path, int width, int height) {
     if (width <= 0 || height <= 0) return "empty framebuffer";
     std::vector<unsigned char> pixels(static_cast<size_t>(width) * height * 3);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -40,7 +40,7 @@ std::string screenshot_basename(uint64_t spp) {
     return std::string(buf) + "-" + std::to_string(spp) + "spp";
 }
 
-std::optional<std::string> save_render(const FilmSnapshot& film, const DisplaySettings& display,
+Failure save_render(const FilmSnapshot& film, const DisplaySettings& display,
                                        const std::string& dir, std::string* written) {
     if (film.width <= 0) return "nothing rendered yet";
     Image img = Image::rgb(film.width, film.height, film.rgb);

@@ -24,7 +24,7 @@ constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 64ll * 1024 * 1024;
 
 // Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image.
-std::optional<std::string> write_aov_images(const RenderScene& scene, const Camera& camera,
+Failure write_aov_images(const RenderScene& scene, const Camera& camera,
                                             const std::string& output, uint64_t seed, int threads) {
     AovImages a = render_aovs(scene, camera, kAovGuideSpp, seed, threads);
     std::filesystem::path base(output);
@@ -93,7 +93,7 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
 
 namespace {
 // --denoise: the raw image goes to OUTPUT.raw.exr, the denoised one replaces it.
-std::optional<std::string> denoise_output(const RenderScene& scene, const Camera& camera, const FilmSnapshot& snap,
+Failure denoise_output(const RenderScene& scene, const Camera& camera, const FilmSnapshot& snap,
                                           const RenderOptions& o, const std::string& output, Image& img) {
     std::filesystem::path raw(output);
     raw.replace_extension(".raw.exr");
@@ -106,7 +106,7 @@ std::optional<std::string> denoise_output(const RenderScene& scene, const Camera
     return std::nullopt;
 }
 // The numeric options' ranges; the message for the first one out of range.
-std::optional<std::string> check_numbers(const RenderOptions& o) {
+Failure check_numbers(const RenderOptions& o) {
     if (o.spp == 0 || o.spp < -1 || o.spp > 1000000000ll) return "--spp must be between 1 and 1e9";
     if (o.time < 0.0 || !std::isfinite(o.time) || o.time > 1e7) return "--time must be a positive number of seconds";
     if (o.width < 0 || o.width > kMaxSide || o.height < 0 || o.height > kMaxSide)
@@ -183,7 +183,7 @@ void run_with_progress(RenderSession& session, const RenderSettings& rs, const R
 }
 
 // --stats: the render's figures as JSON, written through a temporary file and a rename.
-std::optional<std::string> write_stats(const RenderOptions& o, const std::string& output, const RenderScene& scene,
+Failure write_stats(const RenderOptions& o, const std::string& output, const RenderScene& scene,
                                        const Camera& camera, const RenderSession& session, const RenderSettings& rs,
                                        double bake_seconds, bool use_bvh) {
     const RenderProgress p = session.progress();

@@ -47,7 +47,7 @@ struct RenderOptions {
 void add_render_command(CLI::App& app, RenderOptions& opt);
 void add_light_options(CLI::App* cmd, RenderOptions& o);
 /// A usage error in the lighting options, if any.
-std::optional<std::string> check_light_options(const RenderOptions& o);
+Failure check_light_options(const RenderOptions& o);
 /// Applies --env, --sky, --sun-*, --turbidity to the loaded scene.
 void apply_light_options(SceneDesc& s, const RenderOptions& o, Diagnostics& diag);
 int run_render(const RenderOptions& opt);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/diagnostics.h"
 #include "commands.h"
 #include "renderer/session/error_metrics.h"
 #include "renderer/session/render_session.h"
@@ -45,7 +46,7 @@ inline void apply_adaptive(RenderSettings& rs, bool on) {
 }
 
 /// converge.csv, converge.md and the plots (converge-GROUP.png) in o.out.
-std::optional<std::string> write_converge_outputs(const ConvergeOptions& o, const std::vector<ConvergeConfig>& configs,
+Failure write_converge_outputs(const ConvergeOptions& o, const std::vector<ConvergeConfig>& configs,
                                                   const std::map<std::string, std::vector<ConvergePoint>>& results,
                                                   int width, int height, const std::string& reference_note);
 

@@ -19,7 +19,7 @@ std::string fmt(const char* f, double v) {
 std::string seconds_or_not(double t) { return t < 0 ? "not reached" : fmt("%.3g s", t); }
 }  // namespace
 
-std::optional<std::string> write_converge_outputs(const ConvergeOptions& o, const std::vector<ConvergeConfig>& configs,
+Failure write_converge_outputs(const ConvergeOptions& o, const std::vector<ConvergeConfig>& configs,
                                                   const std::map<std::string, std::vector<ConvergePoint>>& results,
                                                   int width, int height, const std::string& reference_note) {
     namespace fs = std::filesystem;

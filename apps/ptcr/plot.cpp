@@ -68,7 +68,7 @@ std::string decade_label(int e) {
 }
 }  // namespace
 
-std::optional<std::string> write_loglog_plot(const PlotSpec& spec, const std::string& png_path) {
+Failure write_loglog_plot(const PlotSpec& spec, const std::string& png_path) {
     Canvas cv(spec.width, spec.height);
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (const auto& s : spec.series)

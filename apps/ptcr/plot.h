@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/diagnostics.h"
 #include "engine/math.h"
 
 namespace ptcr::cli {
@@ -21,6 +22,6 @@ struct PlotSpec {
 };
 
 /// Draws and writes the plot to `png_path`; returns an error message on failure.
-std::optional<std::string> write_loglog_plot(const PlotSpec& spec, const std::string& png_path);
+Failure write_loglog_plot(const PlotSpec& spec, const std::string& png_path);
 
 }  // namespace ptcr::cli

@@ -17,7 +17,7 @@ void add_light_options(CLI::App* cmd, RenderOptions& o) {
     cmd->add_option("--turbidity", o.turbidity, "Sky turbidity, 1 (clear) to 20 (hazy); default 3");
 }
 
-std::optional<std::string> check_light_options(const RenderOptions& o) {
+Failure check_light_options(const RenderOptions& o) {
     auto bad = [](double v, double lo, double hi) { return !std::isfinite(v) || v < lo || v > hi; };
     if (!o.env.empty() && o.sky) return "--env and --sky are exclusive";
     if (o.env_intensity && bad(*o.env_intensity, 0, 1e9)) return "--env-intensity must be a non-negative number";

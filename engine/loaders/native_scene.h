@@ -27,7 +27,7 @@ LoadResult load_native_scene_text(const std::string& text, const std::string& fi
 /// float images without a file are stored as "missing" (with a note in `warnings`, if given).
 /// Everything else is stored inline. Returns an error message on failure, nothing on success.
 /// Never throws.
-std::optional<std::string> save_native_scene(const SceneDesc& scene, const std::string& path,
+Failure save_native_scene(const SceneDesc& scene, const std::string& path,
                                              std::string* warnings = nullptr);
 
 }  // namespace ptcr

@@ -301,7 +301,7 @@ void pretty(const ojson& j, std::string& out, int indent, bool& non_finite) {
 
 }  // namespace
 
-std::optional<std::string> save_native_scene(const SceneDesc& scene, const std::string& path,
+Failure save_native_scene(const SceneDesc& scene, const std::string& path,
                                              std::string* warnings) {
     std::string tmp = path + ".tmp";
     try {

@@ -45,7 +45,7 @@ std::vector<unsigned char> to_srgb8(const Image& img, const DisplaySettings& dis
 
 namespace {
 
-std::optional<std::string> write_pfm(const std::string& path, const Image& img) {
+Failure write_pfm(const std::string& path, const Image& img) {
     std::ofstream f(path, std::ios::binary);
     if (!f) return "cannot open for writing";
     // Header; a negative scale means little-endian data. Rows go bottom to top.
@@ -64,7 +64,7 @@ std::optional<std::string> write_pfm(const std::string& path, const Image& img) 
 
 }  // namespace
 
-std::optional<std::string> write_image(const std::string& path, const Image& img,
+Failure write_image(const std::string& path, const Image& img,
                                        const DisplaySettings& display) {
     auto fmt = image_format_for(path);
     if (!fmt) return "unknown image format (use .png, .exr or .pfm)";

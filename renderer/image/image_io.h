@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/diagnostics.h"
 #include "engine/image.h"
 #include "renderer/image/tonemap.h"
 
@@ -24,7 +25,7 @@ std::optional<ImageFormat> image_format_for(const std::string& path);
 
 /// Writes `img` (a float RGB image: Image::is_rgb_float) to `path` (format from the extension)
 /// through a temporary file and a rename. Returns an error message on failure.
-std::optional<std::string> write_image(const std::string& path, const Image& img,
+Failure write_image(const std::string& path, const Image& img,
                                        const DisplaySettings& display = {});
 
 /// 8-bit sRGB bytes (RGB) of the display transform, as written to PNG.

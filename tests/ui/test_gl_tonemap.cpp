@@ -34,9 +34,8 @@ int main() {
     int failures = 0;
     {
         ui::GlDisplay display;
-        std::string error;
-        if (!display.init(&error)) {
-            std::fprintf(stderr, "FAIL: shader: %s\n", error.c_str());
+        if (Failure f = display.init()) {
+            std::fprintf(stderr, "FAIL: shader: %s\n", f->c_str());
             return 1;
         }
         // The ramp: x spans 2^-14 .. 2^8 in radiance, rows vary the hue (grey, saturated
