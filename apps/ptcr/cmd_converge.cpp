@@ -115,6 +115,110 @@ void add_converge_command(CLI::App& app, ConvergeOptions& o) {
     cmd->add_flag("-q,--quiet", o.quiet, "No progress lines");
 }
 
+namespace {
+
+// The configurations --configs names (all by default); a usage message for an unknown one.
+Failure select_configs(const ConvergeOptions& o, std::vector<ConvergeConfig>& configs) {
+    if (o.configs.empty()) {
+        configs = converge_configs();
+        return std::nullopt;
+    }
+    std::stringstream ss(o.configs);
+    std::string name;
+    while (std::getline(ss, name, ',')) {
+        bool found = false;
+        for (const auto& c : converge_configs())
+            if (c.name == name) configs.push_back(c), found = true;
+        if (!found) return "unknown configuration '" + name + "' (see --help)";
+    }
+    return std::nullopt;
+}
+
+// The reference image: --reference, else one cached in DIR, else rendered once (with a seed
+// independent of the measured renders) and cached. `note` says which, for the summary.
+Failure reference_image(const ConvergeOptions& o, const Setup& su, const SceneDesc& desc, long long ref_spp,
+                        std::vector<float>& ref, std::string& note) {
+    const int w = su.base.width, h = su.base.height;
+    if (!o.reference.empty()) {
+        ImageLoadResult loaded = load_image_rgb(o.reference);
+        if (!loaded.image) return loaded.error;  // names the file
+        const Image& img = *loaded.image;
+        if (img.width != w || img.height != h)
+            return o.reference + ": the reference is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                   ", the renders " + std::to_string(w) + "x" + std::to_string(h) + " (use --width/--height)";
+        ref = img.f32;
+        note = "loaded from `" + o.reference + "`";
+        return std::nullopt;
+    }
+    std::string name = (desc.name.empty() ? sanitize(o.scene) : sanitize(desc.name));
+    std::string path = (std::filesystem::path(o.out) / ("reference-" + name + "-" + std::to_string(w) + "x" +
+                        std::to_string(h) + "-" + std::to_string(ref_spp) + "spp-seed" + std::to_string(o.seed) + ".exr")).string();
+    if (auto img = load_image_rgb(path).image; img && img->width == w && img->height == h) {
+        ref = std::move(img->f32);
+        note = std::to_string(ref_spp) + " spp, cached in `" + std::filesystem::path(path).filename().string() + "`";
+        return std::nullopt;
+    }
+    if (!o.quiet) std::fprintf(stderr, "rendering the reference: %dx%d, %lld spp\n", w, h, ref_spp);
+    RenderSettings rs = su.base;
+    rs.spp = static_cast<uint64_t>(ref_spp);
+    rs.max_pass_spp = 64;
+    rs.seed = o.seed + 0x9e3779b97f4a7c15ull;  // independent of the measured renders
+    double secs = 0;
+    FilmSnapshot snap = render_once(su, rs, &secs);
+    const double ref_relmse_estimate = estimate_noise(snap).relmse;
+    ref = snap.rgb;
+    if (auto err = write_image(path, Image::rgb(w, h, ref))) return path + ": " + *err;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%lld spp (%.1f s, estimated relMSE %.2g: the floor of the measured errors)",
+                  ref_spp, secs, ref_relmse_estimate);
+    note = buf + std::string(", cached in `") + std::filesystem::path(path).filename().string() + "`";
+    return std::nullopt;
+}
+
+// Renders `c` at 1, 2, 4 ... spp (each from scratch) up to max_spp or the time budget, and
+// measures each image against the reference.
+std::vector<ConvergePoint> measure_config(const ConvergeOptions& o, const Setup& su, const ConvergeConfig& c,
+                                          const std::vector<float>& ref, uint64_t max_spp) {
+    RenderSettings rs = su.base;
+    rs.integrator.light_strategy = c.strategy;
+    rs.integrator.sampler = c.sampler;
+    if (c.max_bounces >= 0) rs.integrator.max_bounces = c.max_bounces;
+    apply_adaptive(rs, c.adaptive);
+    std::vector<ConvergePoint> pts;
+    double spent = 0;
+    for (uint64_t spp = 1; spp <= max_spp; spp *= 2) {
+        rs.spp = spp;
+        ConvergePoint p;
+        p.spp = spp;
+        const std::clock_t c0 = std::clock();
+        const auto t0 = clock_type::now();
+        FilmSnapshot snap = render_once(su, rs, &p.seconds);
+        p.estimated_relmse = estimate_noise(snap).relmse;
+        std::vector<float> img = snap.rgb;
+        if (c.denoise) {
+            AovImages aov = render_aovs(*su.scene, su.camera, kAovGuideSpp, o.seed, o.threads);
+            DenoiseSettings ds;
+            ds.median = c.median;
+            img = denoise(snap, aov, ds);
+        }
+        p.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
+        p.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+        p.seconds = o.cpu_time ? p.cpu_seconds : p.wall_seconds;
+        p.mean_spp = snap.mean_spp > 0 ? snap.mean_spp : double(spp);
+        p.m = compare_images(img, ref, rs.width, rs.height);
+        spent += p.seconds;
+        pts.push_back(p);
+        if (!o.quiet)
+            std::fprintf(stderr, "%-10s %6llu spp  %8.3f s  relMSE %.4g  SSIM %.4f\n", c.name.c_str(),
+                         static_cast<unsigned long long>(spp), p.seconds, p.m.relmse, p.m.ssim);
+        // The next render takes about twice as long: stop if it would exceed the budget.
+        if (spent + 2.0 * p.seconds > o.budget) break;
+    }
+    return pts;
+}
+
+}  // namespace
+
 int run_converge(const ConvergeOptions& o) {
     auto usage = [](const std::string& m) {
         std::fprintf(stderr, "error: %s\nRun with --help for more information.\n", m.c_str());
@@ -122,18 +226,7 @@ int run_converge(const ConvergeOptions& o) {
     };
     if (!o.reference.empty() && o.reference_spp > 0) return usage("--reference and --reference-spp are exclusive");
     std::vector<ConvergeConfig> configs;
-    if (o.configs.empty()) {
-        configs = converge_configs();
-    } else {
-        std::stringstream ss(o.configs);
-        std::string name;
-        while (std::getline(ss, name, ',')) {
-            bool found = false;
-            for (const auto& c : converge_configs())
-                if (c.name == name) configs.push_back(c), found = true;
-            if (!found) return usage("unknown configuration '" + name + "' (see --help)");
-        }
-    }
+    if (auto e = select_configs(o, configs)) return usage(*e);
     auto desc = load_or_report(o.scene, o.quiet);
     if (!desc) return kExitFailure;
     Diagnostics diag;
@@ -161,93 +254,17 @@ int run_converge(const ConvergeOptions& o) {
     su.base.max_pass_spp = 1u << 30;  // one pass per render: the sample count is exact
     su.base.integrator.max_bounces = kUnlimitedBounces;
 
-    // The reference: loaded, or rendered once and cached in DIR.
     const long long ref_spp = o.reference_spp > 0 ? o.reference_spp : 4096;
     std::vector<float> ref;
     std::string ref_note;
-    double ref_relmse_estimate = -1;
-    if (!o.reference.empty()) {
-        ImageLoadResult loaded = load_image_rgb(o.reference);
-        if (!loaded.image) {
-            std::fprintf(stderr, "error: %s\n", loaded.error.c_str());  // names the file
-            return kExitFailure;
-        }
-        Image* img = &*loaded.image;
-        if (img->width != w || img->height != h) {
-            std::fprintf(stderr, "error: %s: the reference is %dx%d, the renders %dx%d (use --width/--height)\n",
-                         o.reference.c_str(), img->width, img->height, w, h);
-            return kExitFailure;
-        }
-        ref = std::move(img->f32);
-        ref_note = "loaded from `" + o.reference + "`";
-    } else {
-        std::string name = (desc->name.empty() ? sanitize(o.scene) : sanitize(desc->name));
-        std::string path = (std::filesystem::path(o.out) / ("reference-" + name + "-" + std::to_string(w) + "x" +
-                            std::to_string(h) + "-" + std::to_string(ref_spp) + "spp-seed" + std::to_string(o.seed) + ".exr")).string();
-        if (auto img = load_image_rgb(path).image; img && img->width == w && img->height == h) {
-            ref = std::move(img->f32);
-            ref_note = std::to_string(ref_spp) + " spp, cached in `" + std::filesystem::path(path).filename().string() + "`";
-        } else {
-            if (!o.quiet) std::fprintf(stderr, "rendering the reference: %dx%d, %lld spp\n", w, h, ref_spp);
-            RenderSettings rs = su.base;
-            rs.spp = static_cast<uint64_t>(ref_spp);
-            rs.max_pass_spp = 64;
-            rs.seed = o.seed + 0x9e3779b97f4a7c15ull;  // independent of the measured renders
-            double secs = 0;
-            FilmSnapshot snap = render_once(su, rs, &secs);
-            ref_relmse_estimate = estimate_noise(snap).relmse;
-            ref = snap.rgb;
-            if (auto err = write_image(path, Image::rgb(w, h, ref))) {
-                std::fprintf(stderr, "error: %s: %s\n", path.c_str(), err->c_str());
-                return kExitFailure;
-            }
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "%lld spp (%.1f s, estimated relMSE %.2g: the floor of the measured errors)",
-                          ref_spp, secs, ref_relmse_estimate);
-            ref_note = buf + std::string(", cached in `") + std::filesystem::path(path).filename().string() + "`";
-        }
+    if (auto err = reference_image(o, su, *desc, ref_spp, ref, ref_note)) {
+        std::fprintf(stderr, "error: %s\n", err->c_str());
+        return kExitFailure;
     }
     // Renders stop well below the reference's sample count, so its noise does not dominate.
     const uint64_t max_spp = std::max<uint64_t>(1, static_cast<uint64_t>(ref_spp) / 8);
-
     std::map<std::string, std::vector<ConvergePoint>> results;
-    for (const ConvergeConfig& c : configs) {
-        RenderSettings rs = su.base;
-        rs.integrator.light_strategy = c.strategy;
-        rs.integrator.sampler = c.sampler;
-        if (c.max_bounces >= 0) rs.integrator.max_bounces = c.max_bounces;
-        apply_adaptive(rs, c.adaptive);
-        std::vector<ConvergePoint>& pts = results[c.name];
-        double spent = 0;
-        for (uint64_t spp = 1; spp <= max_spp; spp *= 2) {
-            rs.spp = spp;
-            ConvergePoint p;
-            p.spp = spp;
-            const std::clock_t c0 = std::clock();
-            const auto t0 = clock_type::now();
-            FilmSnapshot snap = render_once(su, rs, &p.seconds);
-            p.estimated_relmse = estimate_noise(snap).relmse;
-            std::vector<float> img = snap.rgb;
-            if (c.denoise) {
-                AovImages aov = render_aovs(*scene, su.camera, kAovGuideSpp, o.seed, o.threads);
-                DenoiseSettings ds;
-                ds.median = c.median;
-                img = denoise(snap, aov, ds);
-            }
-            p.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
-            p.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
-            p.seconds = o.cpu_time ? p.cpu_seconds : p.wall_seconds;
-            p.mean_spp = snap.mean_spp > 0 ? snap.mean_spp : double(spp);
-            p.m = compare_images(img, ref, w, h);
-            spent += p.seconds;
-            pts.push_back(p);
-            if (!o.quiet)
-                std::fprintf(stderr, "%-10s %6llu spp  %8.3f s  relMSE %.4g  SSIM %.4f\n", c.name.c_str(),
-                             static_cast<unsigned long long>(spp), p.seconds, p.m.relmse, p.m.ssim);
-            // The next render takes about twice as long: stop if it would exceed the budget.
-            if (spent + 2.0 * p.seconds > o.budget) break;
-        }
-    }
+    for (const ConvergeConfig& c : configs) results[c.name] = measure_config(o, su, c, ref, max_spp);
     if (auto err = write_converge_outputs(o, configs, results, w, h, ref_note)) {
         std::fprintf(stderr, "error: %s\n", err->c_str());
         return kExitFailure;
