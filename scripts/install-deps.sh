@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libglm-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyexr-dev catch2
   libglfw3-dev libepoxy-dev libimgui-dev libtinygltf-dev libtinyobjloader-dev
-  xvfb xauth xdotool
+  xvfb xauth xdotool universal-ctags
 )
 missing=()
 for p in "${packages[@]}"; do
