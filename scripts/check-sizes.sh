@@ -11,15 +11,22 @@ if ! ctags --version 2>/dev/null | grep -q 'Universal Ctags'; then
     echo "skipped: Universal Ctags is not installed (Debian: universal-ctags)"
     exit 77
 fi
+# The project's sources: tracked files in a git checkout, else every file under the folders.
+sources() {  # FOLDER...
+    if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+        git ls-files "${@/%//*}" | grep -E '\.(cpp|h)$'
+    else
+        find "$@" -name '*.cpp' -o -name '*.h'
+    fi
+}
 status=0
 while read -r n f; do
     [ "$f" = total ] && continue
     if [ "$n" -gt "$max_file" ]; then echo "file over $max_file lines: $f ($n)"; status=1; fi
-done < <(git ls-files 'engine/*' 'renderer/*' 'ui/*' 'apps/*' 'bench/*' 'fuzz/*' 'tests/*' |
-         grep -E '\.(cpp|h)$' | xargs wc -l)
+done < <(sources engine renderer ui apps bench fuzz tests | xargs wc -l)
 while IFS=$'\t' read -r n where; do
     echo "function over $max_function lines: $where ($n)"; status=1
-done < <(git ls-files 'engine/*' 'renderer/*' 'ui/*' 'apps/*' 'bench/*' 'fuzz/*' | grep -E '\.(cpp|h)$' |
+done < <(sources engine renderer ui apps bench fuzz |
          ctags -L - --languages=C++ --kinds-C++=f --fields=+ne --output-format=json -f - 2>/dev/null |
          python3 -c "
 import json, sys

@@ -25,14 +25,26 @@ add_executable(ptcr_tests
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)
 catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
 
-# Module suites kept in their own executables so each builds and runs on its own.
-foreach(suite materials/texture engine/loaders/gltf engine/loaders/obj engine/loaders/scn engine/loaders/native)
-  get_filename_component(folder ${suite} DIRECTORY)
-  get_filename_component(suite ${suite} NAME)
-  if(NOT folder MATCHES "^engine")
-    set(folder renderer/${folder})
-  endif()
-  add_executable(ptcr_${suite}_tests main.cpp ${folder}/test_${suite}.cpp)
+# Module suites kept in their own executables so each builds and runs on its own; suite X
+# builds ptcr_X_tests from the files in ptcr_X_sources.
+set(ptcr_texture_sources
+  renderer/materials/test_texture.cpp
+  renderer/materials/test_texture_loading.cpp)
+set(ptcr_gltf_sources
+  engine/loaders/test_gltf.cpp
+  engine/loaders/test_gltf_materials.cpp
+  engine/loaders/test_gltf_malformed.cpp)
+set(ptcr_obj_sources
+  engine/loaders/test_obj.cpp
+  engine/loaders/test_obj_materials.cpp)
+set(ptcr_scn_sources
+  engine/loaders/test_scn.cpp)
+set(ptcr_native_sources
+  engine/loaders/test_native.cpp
+  engine/loaders/test_native_diagnostics.cpp
+  engine/loaders/test_native_models.cpp)
+foreach(suite texture gltf obj scn native)
+  add_executable(ptcr_${suite}_tests main.cpp ${ptcr_${suite}_sources})
   target_link_libraries(ptcr_${suite}_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB nlohmann_json::nlohmann_json ptcr_warnings)
   target_compile_definitions(ptcr_${suite}_tests PRIVATE PTCR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   catch_discover_tests(ptcr_${suite}_tests PROPERTIES LABELS "unit")
@@ -116,3 +128,8 @@ if(TARGET ptcr_panels)  # the scene and view panels on a headless ImGui context 
   target_link_libraries(ptcr_editor_panel_tests PRIVATE ptcr_panels Catch2::Catch2 ptcr_warnings)
   catch_discover_tests(ptcr_editor_panel_tests PROPERTIES LABELS "unit")
 endif()
+
+# The size rules of docs/architecture.md: files <= 600 lines, functions <= 120 lines outside
+# tests (scripts/check-sizes.sh; skipped, exit 77, without Universal Ctags).
+add_test(NAME lint.sizes COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-sizes.sh)
+set_tests_properties(lint.sizes PROPERTIES LABELS "lint" SKIP_RETURN_CODE 77)
