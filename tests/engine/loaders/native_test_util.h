@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir.h"
 #include "engine/loaders/native_scene.h"
 #include "engine/scene_loader.h"
 
@@ -19,32 +20,7 @@ namespace ptcr::native_test {
 namespace fs = std::filesystem;
 
 /// A fresh directory under the system temp dir, removed when the test ends.
-class TempDir {
-  public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() /
-                ("ptcr_native_test_" + std::to_string(::getpid()) + "_" +
-                 std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string write(const std::string& name, const std::string& text) const {
-        fs::path p = path_ / name;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    fs::path path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
+using test::TempDir;  // tests/temp_dir.h
 
 inline std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

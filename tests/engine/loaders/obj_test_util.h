@@ -9,38 +9,14 @@
 #include <fstream>
 #include <string>
 
+#include "temp_dir.h"
 #include "engine/loaders/obj_loader.h"
 
 namespace ptcr::obj_test {
 
 namespace fs = std::filesystem;
 
-/// A fresh directory under the system temp dir, removed when the test ends.
-class TempDir {
-  public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() /
-                ("ptcr_obj_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    /// Writes `text` to `name` (subdirectories created) and returns its path.
-    std::string write(const std::string& name, const std::string& text) const {
-        fs::path p = path_ / name;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
-    fs::path path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
+using test::TempDir;  // tests/temp_dir.h
 
 inline size_t triangle_count(const SceneDesc& s) {
     size_t n = 0;
