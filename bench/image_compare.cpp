@@ -1,11 +1,14 @@
 // Compares a rendered image with a reference made by another renderer: per-channel means in
 // linear RGB (both clamped to [0, 1], since 8-bit references clip), their differences, the
-// RMSE, and a side-by-side PNG (reference left, ours right).
+// RMSE, the unclamped relMSE and SSIM of `ptcr converge`, and a side-by-side PNG (reference
+// left, ours right).
 //   ptcr_image_compare REFERENCE.(jpg|png|exr) OURS.(exr|png) [--side-by-side OUT.png]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+
+#include "renderer/session/error_metrics.h"
 #include <optional>
 #include <string>
 
@@ -71,6 +74,9 @@ int main(int argc, char** argv) {
         std::printf("%-10s %10.4f %10.4f %+10.4f %+8.2f%%\n", names[c], a, b, b - a, 100.0 * (b - a) / a);
     }
     std::printf("RMSE (linear, clamped) %.4f over %zu pixels\n", std::sqrt(se / static_cast<double>(3 * n)), n);
+    // Unclamped, as `ptcr converge` measures: for comparing a renderer with its own reference.
+    const ErrorMetrics em = compare_images(ours->f32, ref->f32, ref->width, ref->height);
+    std::printf("relMSE (linear, unclamped) %.6g  RMSE %.6g  SSIM %.4f\n", em.relmse, em.rmse, em.ssim);
     if (!side.empty()) {
         Image sbs = Image::rgb(2 * ref->width, ref->height, std::vector<float>(static_cast<size_t>(2 * ref->width) * ref->height * 3));
         for (int y = 0; y < ref->height; ++y)

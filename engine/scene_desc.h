@@ -233,7 +233,9 @@ enum class SamplerKind { Independent, Sobol };
 struct RenderSettingsDesc {
     int spp = 64;
     int max_bounces = 16;
-    SamplerKind sampler = SamplerKind::Independent;
+    /// Scattering events before Russian roulette may end a path; -1: never (renderer/integrator).
+    int roulette_depth = 5;
+    SamplerKind sampler = SamplerKind::Sobol;
     int width = 0;   ///< 0 = decided by the CLI defaults and the camera aspect
     int height = 0;
 };

@@ -20,6 +20,7 @@ add_executable(ptcr_tests
   engine/test_scene.cpp
   engine/test_builtin_assets.cpp
   renderer/materials/test_bsdf.cpp
+  renderer/materials/test_bsdf_tables.cpp
   renderer/media/test_media.cpp
 )
 target_link_libraries(ptcr_tests PRIVATE ptcr_renderer Catch2::Catch2 PkgConfig::STB ptcr_warnings)

@@ -123,6 +123,7 @@ void App::replace_document(SceneDesc scene, const std::string& path, std::shared
         cam_.reset(CameraController::framing(b.empty() ? Vec3d(-1) : b.lo, b.empty() ? Vec3d(1) : b.hi, 40.0, aspect));
     }
     if (doc_->scene().settings.max_bounces > 0) view_.rs.integrator.max_bounces = doc_->scene().settings.max_bounces;
+    view_.rs.integrator.roulette_depth = doc_->scene().settings.roulette_depth;
     view_.rs.integrator.sampler = doc_->scene().settings.sampler;
     if (window_) glfwSetWindowTitle(window_, title.c_str());
 }

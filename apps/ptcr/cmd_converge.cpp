@@ -60,7 +60,8 @@ const std::vector<ConvergeConfig>& converge_configs() {
         add("bsdf-only", "strategy", [](ConvergeConfig& c) { c.strategy = LightStrategy::BsdfOnly; });
         add("nee-only", "strategy", [](ConvergeConfig& c) { c.strategy = LightStrategy::NeeOnly; });
         add("mixture", "strategy", [](ConvergeConfig& c) { c.strategy = LightStrategy::Mixture; });
-        add("sobol", "sampler", [](ConvergeConfig& c) { c.sampler = SamplerKind::Sobol; });
+        add("independent", "sampler", [](ConvergeConfig& c) { c.sampler = SamplerKind::Independent; });
+        add("roulette-1", "roulette", [](ConvergeConfig& c) { c.roulette_depth = 1; });
         for (int b : {1, 2, 4, 8})
             add("bounces-" + std::to_string(b), "bounces", [b](ConvergeConfig& c) { c.max_bounces = b; });
         add("denoise", "denoise", [](ConvergeConfig& c) { c.denoise = true; });
@@ -182,6 +183,7 @@ std::vector<ConvergePoint> measure_config(const ConvergeOptions& o, const Setup&
     RenderSettings rs = su.base;
     rs.integrator.light_strategy = c.strategy;
     rs.integrator.sampler = c.sampler;
+    rs.integrator.roulette_depth = c.roulette_depth;
     if (c.max_bounces >= 0) rs.integrator.max_bounces = c.max_bounces;
     apply_adaptive(rs, c.adaptive);
     std::vector<ConvergePoint> pts;

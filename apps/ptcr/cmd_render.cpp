@@ -58,7 +58,10 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--threads", o.threads, "Worker threads (default: all cores)");
     cmd->add_option("--max-bounces", o.max_bounces,
                     "Maximum scattering events per path (0: emitters only, 1: direct light)");
-    cmd->add_option("--sampler", o.sampler, "Sampler: independent or sobol (default: the scene's, else independent)")
+    cmd->add_option("--roulette-depth", o.roulette_depth,
+                    "Scattering events before Russian roulette may end a path (default: the scene's, else 5; "
+                    "-1: no roulette, paths end at --max-bounces)");
+    cmd->add_option("--sampler", o.sampler, "Sampler: sobol (Owen-scrambled, the default) or independent; default: the scene's")
         ->check(CLI::IsMember({"independent", "sobol"}));
     cmd->add_option("--debug-view", o.debug_view,
                     "Render a debug view instead: normals, uv, front-back, depth, bvh-cost, wireframe, albedo")
@@ -113,6 +116,8 @@ Failure check_numbers(const RenderOptions& o) {
         return "--width and --height must be between 1 and " + std::to_string(kMaxSide);
     if (o.threads < 0 || o.threads > 4096) return "--threads must be between 0 (all) and 4096";
     if (o.max_bounces < -1 || o.max_bounces > 100000) return "--max-bounces must be between 0 and 100000";
+    if (o.roulette_depth < -2 || o.roulette_depth > 100000)
+        return "--roulette-depth must be -1 (off) or between 0 and 100000";
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return "--exposure must be between -100 and 100 EV";
     return std::nullopt;
 }
@@ -144,6 +149,7 @@ RenderSettings render_settings(const RenderOptions& o, const SceneDesc& desc, in
     rs.seed = o.seed;
     rs.threads = o.threads;
     rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc.settings.max_bounces;
+    rs.integrator.roulette_depth = o.roulette_depth >= -1 ? o.roulette_depth : desc.settings.roulette_depth;
     static const std::pair<const char*, DebugView> kViews[] = {
         {"normals", DebugView::ShadingNormal}, {"uv", DebugView::Uv}, {"front-back", DebugView::FrontBack},
         {"depth", DebugView::Depth}, {"bvh-cost", DebugView::BvhCost}, {"wireframe", DebugView::Wireframe},
@@ -213,6 +219,7 @@ Failure write_stats(const RenderOptions& o, const std::string& output, const Ren
     j["seed"] = rs.seed;
     j["threads"] = rs.threads > 0 ? rs.threads : static_cast<int>(std::thread::hardware_concurrency());
     j["max_bounces"] = rs.integrator.max_bounces;
+    j["roulette_depth"] = rs.integrator.roulette_depth;
     j["triangles"] = scene.triangle_count();
     j["spheres"] = scene.sphere_count();
     j["lights"] = scene.lights().size();

@@ -25,6 +25,7 @@ struct RenderOptions {
     unsigned long long seed = 0;
     int threads = 0;
     int max_bounces = -1;
+    int roulette_depth = -2;  ///< -2 = not given, -1 = off
     std::string camera;
     std::string background;
     std::string stats;

@@ -15,8 +15,9 @@ namespace ptcr::cli {
 struct ConvergeConfig {
     std::string name, group;  ///< the group names the plot it appears in (with "mis")
     LightStrategy strategy = LightStrategy::Mis;
-    SamplerKind sampler = SamplerKind::Independent;
+    SamplerKind sampler = SamplerKind::Sobol;
     int max_bounces = -1;  ///< -1: unlimited (Russian roulette only)
+    int roulette_depth = IntegratorSettings{}.roulette_depth;
     bool denoise = false;
     float median = 0.0f;  ///< with denoise: the 3x3 median blend applied first
     bool adaptive = false;

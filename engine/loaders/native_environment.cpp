@@ -100,10 +100,11 @@ void read_fog_and_settings(Reader& rd, const json& root, SceneDesc& s) {
     }
     const json* st = Reader::member(root, "settings");
     if (st && rd.is_object(*st, "/settings")) {
-        static const char* const sknown[] = {"spp", "max_bounces", "width", "height", "sampler"};
+        static const char* const sknown[] = {"spp", "max_bounces", "roulette_depth", "width", "height", "sampler"};
         rd.check_keys(*st, "/settings", sknown);
         rd.get_int(*st, "/settings", "spp", s.settings.spp, 1, 1 << 24);
         rd.get_int(*st, "/settings", "max_bounces", s.settings.max_bounces, 0, 1 << 16);
+        rd.get_int(*st, "/settings", "roulette_depth", s.settings.roulette_depth, -1, 1 << 16);
         int sampler = static_cast<int>(s.settings.sampler);
         rd.get_enum(*st, "/settings", "sampler", sampler, kSamplers);
         s.settings.sampler = static_cast<SamplerKind>(sampler);

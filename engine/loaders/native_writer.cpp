@@ -189,6 +189,7 @@ ojson write_scene(const SceneDesc& s, const fs::path& dir, std::string& warnings
     root["name"] = s.name;
     root["settings"] = {{"spp", s.settings.spp},
                         {"max_bounces", s.settings.max_bounces},
+                        {"roulette_depth", s.settings.roulette_depth},
                         {"sampler", kSamplers[static_cast<int>(s.settings.sampler)]},
                         {"width", s.settings.width},
                         {"height", s.settings.height}};

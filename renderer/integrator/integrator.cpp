@@ -105,14 +105,15 @@ struct PathState {
     void add(const Vec3& c, int bounces) {
         if (only_bounce < 0 || bounces == only_bounce) L += c;
     }
-    // Russian roulette once the path has some depth (on throughput without the eta scale, so
-    // paths inside glass are not killed for carrying compressed radiance). False: stop.
-    bool roulette(Sampler& sampler) {
-        float m = max_component(beta * eta_scale);
-        if (depth >= 1 && m < 1.0f) {
-            float q = std::fmax(0.0f, 1.0f - m);
-            if (sampler.get1d() < q) return false;
-            beta /= 1.0f - q;
+    // Russian roulette once the path has `min_depth` scattering events (on throughput without
+    // the eta scale, so paths inside glass are not killed for carrying compressed radiance),
+    // surviving with probability sqrt(throughput). False: stop.
+    bool roulette(Sampler& sampler, int min_depth) {
+        const float m = max_component(beta * eta_scale);
+        if (min_depth >= 0 && depth >= min_depth && m < 1.0f) {
+            const float survive = std::sqrt(std::fmax(0.0f, m));
+            if (sampler.get1d() >= survive) return false;
+            beta /= survive;
         }
         return max_component(beta) > 0.0f;
     }
@@ -153,7 +154,7 @@ Step medium_vertex(const RenderScene& scene, const IntegratorSettings& settings,
             p.specular_bounce = false;
             p.prev_p = ref.p;
             p.ray = Ray{ref.p, wi};
-            if (!p.roulette(sampler)) return Step::Stop;
+            if (!p.roulette(sampler, settings.roulette_depth)) return Step::Stop;
             ++p.depth;
             return Step::Next;
         }
@@ -305,7 +306,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
                     p.media.cross(si->info.material, mat.interior_medium, glm::dot(bs->wi, si->sp.ng) < 0);
         }
         p.ray = spawn_ray(si->sp, bs->wi);
-        if (!p.roulette(sampler)) break;
+        if (!p.roulette(sampler, settings_.roulette_depth)) break;
         ++p.depth;
     }
     return p.L;

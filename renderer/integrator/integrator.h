@@ -1,6 +1,6 @@
 #pragma once
 // The unidirectional path tracer: next-event estimation to emitters with multiple importance
-// sampling (power heuristic), Russian roulette on throughput, a bounce limit.
+// sampling (power heuristic), Russian roulette on throughput after a few bounces, a bounce limit.
 #include <cstdint>
 
 #include "engine/math.h"
@@ -31,7 +31,13 @@ struct IntegratorSettings {
     /// Light that reached the camera after at most this many scattering events is counted
     /// (0: emitters seen directly; 1: direct lighting; ...).
     int max_bounces = 16;
-    SamplerKind sampler = SamplerKind::Independent;
+    /// Russian roulette may end a path only after this many scattering events, with survival
+    /// probability sqrt(max throughput) (Cycles' rule; Mitsuba also starts at 5): ending paths
+    /// early under bright surroundings costs more variance than their time is worth. kNoRoulette:
+    /// paths end only at max_bounces or zero throughput.
+    int roulette_depth = 5;
+    static constexpr int kNoRoulette = -1;
+    SamplerKind sampler = SamplerKind::Sobol;
     /// How direct light is found (renderer/lights/light_strategy.h); all strategies are unbiased.
     LightStrategy light_strategy = LightStrategy::Mis;
     DebugView debug_view = DebugView::Beauty;

@@ -12,7 +12,13 @@ namespace {
 float coord(int i) { return static_cast<float>(i) / static_cast<float>(BsdfTables::kSize - 1); }
 }  // namespace
 
-BsdfTables::BsdfTables() {
+BsdfTableData BsdfTables::compute() {
+    BsdfTableData d{};
+    auto& a_ = d.a;
+    auto& b_ = d.b;
+    auto& sheen_ = d.sheen;
+    auto& avg_a_ = d.avg_a;
+    auto& avg_b_ = d.avg_b;
     constexpr int kStrata = 48;  // kStrata^2 stratified samples per entry
     for (int ri = 0; ri < kSize; ++ri) {
         const float r = coord(ri);
@@ -61,6 +67,7 @@ BsdfTables::BsdfTables() {
         avg_a_[ri] = static_cast<float>(2.0 * sa);
         avg_b_[ri] = static_cast<float>(2.0 * sb);
     }
+    return d;
 }
 
 float BsdfTables::lookup(const float (&t)[kSize][kSize], float mu, float r) {
@@ -78,7 +85,7 @@ float BsdfTables::lookup1(const float (&t)[kSize], float r) {
 }
 
 const BsdfTables& bsdf_tables() {
-    static const BsdfTables tables;
+    static const BsdfTables tables(kShippedBsdfTables);
     return tables;
 }
 

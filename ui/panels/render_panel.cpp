@@ -34,6 +34,10 @@ void sampling_section(ViewState& view) {
         ImGui::SetTooltip("0: off. Render until the noise estimate is at most this, or the spp or time limit.\n"
                           "Changing a limit (or pausing) continues the same image.");
     ImGui::SliderInt("Bounces", &rs.integrator.max_bounces, 0, 64);
+    ImGui::SliderInt("Roulette after", &rs.integrator.roulette_depth, -1, 16, rs.integrator.roulette_depth < 0 ? "off" : "%d");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Scattering events before Russian roulette may end a path (unbiased either way).\n"
+                          "Off: paths end only at the bounce limit.");
     int sampler = static_cast<int>(rs.integrator.sampler);
     if (ImGui::Combo("Sampler", &sampler, kSamplers, IM_ARRAYSIZE(kSamplers)))
         rs.integrator.sampler = static_cast<SamplerKind>(sampler);

@@ -101,7 +101,7 @@ inline std::string fingerprint(const SceneDesc& s) {
     p.f("sun", u.enabled).f("el", u.elevation_deg).f("az", u.azimuth_deg).f("size", u.angular_diameter_deg)
         .f("col", u.color).f("irr", u.irradiance).f("sky", u.from_sky).nl();
     p.f("fog", s.fog.enabled).f("sa", s.fog.medium.sigma_a).f("ss", s.fog.medium.sigma_s).f("g", s.fog.medium.g).nl();
-    p.f("spp", s.settings.spp).f("bounces", s.settings.max_bounces).e("sampler", s.settings.sampler)
+    p.f("spp", s.settings.spp).f("bounces", s.settings.max_bounces).f("roulette", s.settings.roulette_depth).e("sampler", s.settings.sampler)
         .f("w", s.settings.width).f("h", s.settings.height).nl();
     return p.str();
 }

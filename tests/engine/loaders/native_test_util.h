@@ -183,6 +183,7 @@ inline void check_scene(const SceneDesc& a, const SceneDesc& b, bool compare_ima
     CHECK(a.fog.medium.g == b.fog.medium.g);
     CHECK(a.settings.spp == b.settings.spp);
     CHECK(a.settings.max_bounces == b.settings.max_bounces);
+    CHECK(a.settings.roulette_depth == b.settings.roulette_depth);
     CHECK(a.settings.sampler == b.settings.sampler);
     CHECK(a.settings.width == b.settings.width);
     CHECK(a.settings.height == b.settings.height);

@@ -183,8 +183,9 @@ SceneDesc make_everything_scene(const TempDir& dir) {
     s.fog.medium.sigma_s = Vec3(0.1f, 0.2f, 0.7f);
     s.fog.medium.g = 0.85f;
     s.settings.spp = 256;
-    s.settings.sampler = SamplerKind::Sobol;
+    s.settings.sampler = SamplerKind::Independent;  // not the default
     s.settings.max_bounces = 5;
+    s.settings.roulette_depth = -1;
     s.settings.width = 320;
     s.settings.height = 200;
     return s;

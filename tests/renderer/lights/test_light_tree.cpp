@@ -203,6 +203,7 @@ TEST_CASE("Renders with the light tree and the power sampler agree statistically
         rs.height = 24;
         rs.spp = 192;
         rs.seed = seed;
+        rs.integrator.sampler = SamplerKind::Independent;  // z^2 needs independent samples
         Camera cam(d.cameras.at(0), rs.width, rs.height);
         RenderSession session(sc, cam, rs);
         session.run();

@@ -24,8 +24,11 @@ struct Rendered {
     FilmSnapshot snap;
 };
 
+// Independent samples by default: the film's variance estimate, which these tests check against
+// measured errors, is calibrated for them (with Sobol it overestimates; see below).
 Rendered render(const SceneDesc& desc, int w, int h, uint64_t spp, uint64_t seed,
-                LightStrategy strategy = LightStrategy::Mis, bool adaptive = false, BakeOptions bake = {}) {
+                LightStrategy strategy = LightStrategy::Mis, bool adaptive = false, BakeOptions bake = {},
+                SamplerKind sampler = SamplerKind::Independent) {
     auto scene = test::bake_clean(desc, bake);
     RenderSettings rs;
     rs.width = w;
@@ -33,6 +36,7 @@ Rendered render(const SceneDesc& desc, int w, int h, uint64_t spp, uint64_t seed
     rs.spp = spp;
     rs.seed = seed;
     rs.integrator.light_strategy = strategy;
+    rs.integrator.sampler = sampler;
     rs.adaptive.enabled = adaptive;
     Camera cam(desc.cameras.at(0), w, h);
     RenderSession session(scene, cam, rs);
@@ -170,6 +174,31 @@ TEST_CASE("The noise estimate predicts the measured error against a reference", 
     CHECK(std::isinf(predicted_seconds_to_noise(0.0, 0.01, 2.0)));
 }
 
+TEST_CASE("With the Sobol sampler the noise estimate is an upper bound, and the error is lower", "[accuracy][noise][sobol]") {
+    // Owen-scrambled Sobol points are not independent: the sample variance over n overstates
+    // the error of their mean. Noise targets then stop late, never early; and at equal spp the
+    // measured error is below that of independent samples.
+    const FilmSnapshot& ref = cornell_reference();
+    for (uint64_t spp : {16u, 64u}) {
+        double measured_sobol = 0, predicted_sobol = 0, measured_indep = 0;
+        for (uint64_t seed = 11; seed < 15; ++seed) {
+            FilmSnapshot so = render(make_cornell_box(), kW, kW, spp, seed, LightStrategy::Mis, false, {},
+                                     SamplerKind::Sobol).snap;
+            FilmSnapshot in = render(make_cornell_box(), kW, kW, spp, seed).snap;
+            for (size_t i = 0; i < so.variance.size(); ++i) {
+                const double ds = lum(so.rgb, i) - lum(ref.rgb, i), di = lum(in.rgb, i) - lum(ref.rgb, i);
+                measured_sobol += ds * ds - double(ref.variance[i]);
+                measured_indep += di * di - double(ref.variance[i]);
+                predicted_sobol += double(so.variance[i]);
+            }
+        }
+        INFO(spp << " spp: Sobol measured " << measured_sobol << " predicted " << predicted_sobol
+                 << "; independent measured " << measured_indep);
+        CHECK(measured_sobol < predicted_sobol);
+        CHECK(measured_sobol < 0.8 * measured_indep);
+    }
+}
+
 TEST_CASE("A noise target stops the render once the estimate reaches it", "[accuracy][noise]") {
     Diagnostics d;
     SceneDesc desc = make_cornell_box();
@@ -191,7 +220,7 @@ TEST_CASE("A noise target stops the render once the estimate reaches it", "[accu
     // It stopped at the first pass boundary below the target: the image one pass earlier (the
     // same samples, as renders are deterministic for a seed) was still above it.
     REQUIRE(s.min_spp > 15);  // passes of 1, 2, 4, 8, 8, ...
-    FilmSnapshot before = render(desc, kW, kW, s.min_spp - 8, 0).snap;
+    FilmSnapshot before = render(desc, kW, kW, s.min_spp - 8, 0, LightStrategy::Mis, false, {}, rs.integrator.sampler).snap;
     INFO("one pass earlier: " << before.min_spp << " spp, noise " << estimate_noise(before).rel_noise);
     CHECK(estimate_noise(before).rel_noise > 0.05);
 }

@@ -557,3 +557,43 @@ TEST_CASE("The Bounce debug view splits the image by bounce count: the views sum
     CHECK(direct > 0.0);
     CHECK(indirect > 0.0);
 }
+
+TEST_CASE("Russian roulette changes the noise and the work, not the image", "[render][roulette]") {
+    SceneDesc d = make_cornell_box();
+    Diagnostics diag;
+    auto scene = RenderScene::bake(d, {}, diag);
+    struct Run {
+        double mean = 0, var = 0;  // image-mean luminance and the variance of that estimate
+        uint64_t rays = 0;
+    };
+    auto run = [&](int roulette_depth) {
+        RenderSettings rs;
+        rs.width = rs.height = 16;
+        rs.spp = 64;
+        rs.seed = 5;
+        rs.integrator.max_bounces = 8;
+        rs.integrator.roulette_depth = roulette_depth;
+        rs.integrator.sampler = SamplerKind::Independent;  // a calibrated variance estimate
+        Camera cam(d.cameras[0], 16, 16);
+        RenderSession s(scene, cam, rs);
+        s.run();
+        FilmSnapshot snap = s.snapshot();
+        Run r;
+        const double n = double(snap.variance.size());
+        for (size_t i = 0; i < snap.variance.size(); ++i) {
+            r.mean += (0.2126 * double(snap.rgb[3 * i]) + 0.7152 * double(snap.rgb[3 * i + 1]) + 0.0722 * double(snap.rgb[3 * i + 2])) / n;
+            r.var += double(snap.variance[i]) / (n * n);
+        }
+        r.rays = s.progress().rays;
+        return r;
+    };
+    const Run off = run(IntegratorSettings::kNoRoulette), at5 = run(5), at0 = run(0);
+    INFO("mean off " << off.mean << " at 5 " << at5.mean << " at 0 " << at0.mean << "; variance off " << off.var
+                     << " at 0 " << at0.var << "; rays off " << off.rays << " at 0 " << at0.rays);
+    CHECK(std::fabs(at5.mean - off.mean) < 4.0 * std::sqrt(at5.var + off.var));
+    CHECK(std::fabs(at0.mean - off.mean) < 4.0 * std::sqrt(at0.var + off.var));
+    // Ending paths early saves rays (a roulette that never fires fails here; one that forgets to
+    // weight the survivors up loses the indirect light and fails the means above).
+    CHECK(at0.rays < 0.8 * off.rays);
+    CHECK(at5.rays < off.rays);
+}
