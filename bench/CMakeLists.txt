@@ -1,6 +1,6 @@
 # Every benchmark lives here; they print figures and are never part of the test suite.
 # ptcr_bench is the BVH benchmark behind `ptcr bench` (bench/bvh_bench.h); the programs below
-# measure loading, kernels, sessions, many lights and image differences.
+# measure loading, kernels, sessions, many lights, the denoiser and image differences.
 add_library(ptcr_bench STATIC bvh_bench.cpp bench_embree.cpp)
 target_link_libraries(ptcr_bench PUBLIC ptcr_renderer PRIVATE nlohmann_json::nlohmann_json ptcr_warnings)
 # Optional: Intel Embree 3 as a reference backend (libembree-dev).
@@ -23,3 +23,6 @@ set_target_properties(ptcr_image_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${P
 add_executable(ptcr_many_lights_bench many_lights_bench.cpp)
 target_link_libraries(ptcr_many_lights_bench PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_many_lights_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(ptcr_denoise_bench denoise_bench.cpp)
+target_link_libraries(ptcr_denoise_bench PRIVATE ptcr_renderer ptcr_warnings)
+set_target_properties(ptcr_denoise_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -49,6 +49,9 @@ add_library(ptcr_renderer STATIC
 )
 # The SIMD triangle test reproduces the scalar one bit for bit: no fused multiply-adds in either.
 set_source_files_properties(geometry/triangle.cpp geometry/wide_bvh.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The denoiser's inner loop vectorizes only when GCC may ignore floating-point exception flags
+# (results are unchanged; nothing reads the flags).
+set_source_files_properties(session/denoise.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_link_libraries(ptcr_renderer
   PUBLIC ptcr_engine OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr)

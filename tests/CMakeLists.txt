@@ -15,6 +15,7 @@ add_executable(ptcr_tests
   renderer/sampling/test_sobol.cpp
   renderer/integrator/test_aov.cpp
   renderer/session/test_film.cpp
+  renderer/session/test_denoise.cpp
   renderer/session/test_render.cpp
   renderer/image/test_image_io.cpp
   engine/test_scene.cpp

@@ -2,7 +2,6 @@
 
 #include <chrono>
 
-#include "renderer/integrator/camera.h"
 #include "ui/thread_priority.h"
 
 namespace ptcr::ui {
@@ -12,11 +11,11 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
-std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs, const ViewDenoiseSettings& s) {
+std::vector<float> denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser) {
     switch (s.mode) {
     case DenoiseMode::Off: return film.rgb;
     case DenoiseMode::Median: return median_3x3(film.rgb, film.width, film.height, s.params.strength);
-    case DenoiseMode::ATrous: return denoise(film, aovs, s.params);
+    case DenoiseMode::ATrous: return denoiser.run(film, s.params);
     }
     return film.rgb;
 }
@@ -76,18 +75,9 @@ void DenoiseWorker::loop() {
         r.tag = job.tag;
         if (job.film && job.film->width > 0 && job.film->height > 0) {
             const FilmSnapshot& in = *job.film;
-            // The guides: once per scene, camera and resolution (only the à-trous filter uses them).
-            if (job.settings.mode == DenoiseMode::ATrous && job.scene &&
-                (!have_aovs_ || aov_key_ != job.aov_key || aovs_.width != in.width || aovs_.height != in.height)) {
-                const auto t0 = Clock::now();
-                aovs_ = render_aovs(*job.scene, Camera(job.camera, in.width, in.height), kAovGuideSpp, job.seed, job.threads);
-                aov_key_ = job.aov_key;
-                have_aovs_ = true;
-                r.aov_seconds = seconds_since(t0);
-            }
             const auto t0 = Clock::now();
             auto out = std::make_shared<FilmSnapshot>(in);
-            out->rgb = denoise_image(in, aovs_, job.settings);
+            out->rgb = denoise_image(in, job.settings, denoiser_);
             r.seconds = seconds_since(t0);
             r.spp = in.min_spp;
             r.film = std::move(out);

@@ -30,12 +30,7 @@ struct ViewDenoiseSettings {
 };
 
 struct DenoiseJob {
-    std::shared_ptr<const FilmSnapshot> film;   ///< the raw image to denoise
-    std::shared_ptr<const RenderScene> scene;   ///< for the AOVs
-    CameraDesc camera;
-    uint64_t aov_key = 0;  ///< the AOVs are rendered again only when this changes
-    uint64_t seed = 0;
-    int threads = 0;
+    std::shared_ptr<const FilmSnapshot> film;   ///< the raw image to denoise, with its guides
     ViewDenoiseSettings settings;
     uint64_t tag = 0;      ///< returned with the result (the controller's render identity)
 };
@@ -45,11 +40,11 @@ struct DenoiseResult {
     uint64_t tag = 0;
     uint64_t spp = 0;            ///< min_spp of the input
     double seconds = 0.0;        ///< the filter's time
-    double aov_seconds = 0.0;    ///< time spent on AOVs for this job (0 when reused)
 };
 
 /// The denoised image of `film` with the settings (mode Off: the input).
-std::vector<float> denoise_image(const FilmSnapshot& film, const AovImages& aovs, const ViewDenoiseSettings& s);
+/// `denoiser` keeps the filter's working memory between calls.
+std::vector<float> denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser);
 
 class DenoiseWorker {
 public:
@@ -78,10 +73,7 @@ private:
     bool running_job_ = false;
     bool quit_ = false;
     int worker_nice_ = 0;
-    // Worker-only state: the cached guides.
-    AovImages aovs_;
-    uint64_t aov_key_ = 0;
-    bool have_aovs_ = false;
+    Denoiser denoiser_;  ///< worker thread only
     std::thread thread_;
 };
 

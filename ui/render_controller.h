@@ -93,7 +93,6 @@ struct RenderStats {
     uint64_t denoised_spp = 0;     ///< spp of the denoised image shown; 0 = the raw image is shown
     uint64_t denoise_runs = 0;
     double denoise_seconds = 0.0;  ///< the last denoise (the filter)
-    double aov_seconds = 0.0;      ///< the last AOV render (guides of the à-trous filter)
     bool denoising = false;        ///< a denoise job is queued or running
 };
 

@@ -223,11 +223,6 @@ void RenderController::Worker::apply_denoise_settings(uint64_t dn_serial, const 
 void RenderController::Worker::submit_denoise() {
     DenoiseJob job;
     job.film = raw_;
-    job.scene = scene_;
-    job.camera = req_.camera;
-    job.aov_key = render_tag_;
-    job.seed = req_.settings.seed;
-    job.threads = req_.settings.threads;
     job.settings = dn_;
     job.tag = render_tag_;
     denoiser_.submit(std::move(job));
@@ -318,7 +313,6 @@ void RenderController::Worker::publish_result_and_idle() {
         c_.stats_.denoised_spp = result->spp;
         ++c_.stats_.denoise_runs;
         c_.stats_.denoise_seconds = result->seconds;
-        if (result->aov_seconds > 0.0) c_.stats_.aov_seconds = result->aov_seconds;
     }
     c_.stats_.denoising = dn_busy;
     // Idle only when this turn saw the newest request and denoise settings.

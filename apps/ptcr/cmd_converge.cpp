@@ -198,10 +198,9 @@ std::vector<ConvergePoint> measure_config(const ConvergeOptions& o, const Setup&
         p.estimated_relmse = estimate_noise(snap).relmse;
         std::vector<float> img = snap.rgb;
         if (c.denoise) {
-            AovImages aov = render_aovs(*su.scene, su.camera, kAovGuideSpp, o.seed, o.threads);
             DenoiseSettings ds;
             ds.median = c.median;
-            img = denoise(snap, aov, ds);
+            img = denoise(snap, ds);
         }
         p.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
         p.cpu_seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;

@@ -23,10 +23,10 @@ namespace {
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 64ll * 1024 * 1024;
 
-// Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image.
-Failure write_aov_images(const RenderScene& scene, const Camera& camera,
-                                            const std::string& output, uint64_t seed, int threads) {
-    AovImages a = render_aovs(scene, camera, kAovGuideSpp, seed, threads);
+// Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image: the
+// guides the film accumulated from the render's own camera paths.
+Failure write_aov_images(const FilmSnapshot& snap, const std::string& output) {
+    const AovImages& a = snap.guides;
     std::filesystem::path base(output);
     base.replace_extension();
     auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {
@@ -96,16 +96,14 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
 
 namespace {
 // --denoise: the raw image goes to OUTPUT.raw.exr, the denoised one replaces it.
-Failure denoise_output(const RenderScene& scene, const Camera& camera, const FilmSnapshot& snap,
-                                          const RenderOptions& o, const std::string& output, Image& img) {
+Failure denoise_output(const FilmSnapshot& snap, const RenderOptions& o, const std::string& output, Image& img) {
     std::filesystem::path raw(output);
     raw.replace_extension(".raw.exr");
     if (auto err = write_image(raw.string(), img)) return raw.string() + ": " + *err;
-    AovImages aov = render_aovs(scene, camera, kAovGuideSpp, o.seed, o.threads);
     DenoiseSettings ds;
     ds.iterations = o.denoise_iterations;
     ds.median = static_cast<float>(o.denoise_median);
-    img.f32 = denoise(snap, aov, ds);
+    img.f32 = denoise(snap, ds);
     return std::nullopt;
 }
 // The numeric options' ranges; the message for the first one out of range.
@@ -301,7 +299,7 @@ int run_render(const RenderOptions& o) {
         return kExitFailure;
     }
     if (o.denoise)
-        if (auto err = denoise_output(*scene, camera, snap, o, output, img)) {
+        if (auto err = denoise_output(snap, o, output, img)) {
             std::fprintf(stderr, "error: %s\n", err->c_str());
             return kExitFailure;
         }
@@ -310,7 +308,7 @@ int run_render(const RenderOptions& o) {
         return kExitFailure;
     }
     if (o.aov) {
-        if (auto err = write_aov_images(*scene, camera, output, rs.seed, rs.threads)) {
+        if (auto err = write_aov_images(snap, output)) {
             std::fprintf(stderr, "error: %s\n", err->c_str());
             return kExitFailure;
         }

@@ -15,12 +15,6 @@ constexpr int kMaxSpecularChain = 8;
 constexpr int kMaxAlphaSkips = 64;
 constexpr uint32_t kAovDimension = 4;  // after the camera's pixel and lens dimensions
 
-Vec3 bsdf_albedo(const MaterialPoint& mp) {
-    if (mp.unlit) return Vec3(0.0f);
-    if (const auto* d = std::get_if<DiffuseBsdf>(&mp.bsdf)) return d->albedo;
-    return std::get<PbrBsdf>(mp.bsdf).albedo();
-}
-
 // The closest hit that is not skipped as alpha-transparent.
 std::optional<SurfaceInteraction> visible_hit(const RenderScene& scene, Ray ray, Sampler& sampler) {
     for (int i = 0; i < kMaxAlphaSkips; ++i) {
@@ -48,6 +42,12 @@ float edge_distance(const TriangleVerts& t, const Vec3& p) {
     return std::min({d0, d1, d2});
 }
 }  // namespace
+
+Vec3 bsdf_albedo(const MaterialPoint& mp) {
+    if (mp.unlit) return Vec3(0.0f);
+    if (const auto* d = std::get_if<DiffuseBsdf>(&mp.bsdf)) return d->albedo;
+    return std::get<PbrBsdf>(mp.bsdf).albedo();
+}
 
 Vec3 heat_map(float t) {
     static const Vec3 stops[] = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}, {1, 1, 1}};

@@ -1,7 +1,9 @@
 #pragma once
 // Auxiliary outputs (AOVs) and debug views: what the camera sees first, not how it is lit.
-// AOVs guide the denoiser and go to files with `ptcr render --aov`; debug views replace the
-// beauty image in the viewer and the CLI (`--debug-view`).
+// The film accumulates the denoiser's guides from the path tracer's own camera paths
+// (PathIntegrator::li records an AovSample per sample); render_aovs renders the same images in a
+// pass of their own, for tests that check the two agree. Debug views replace the beauty image
+// in the viewer and the CLI (`--debug-view`).
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +13,10 @@
 namespace ptcr {
 
 class RenderScene;
+struct MaterialPoint;
+
+/// The albedo a denoiser guide shows for a shading point: the base colour (0 when unlit).
+Vec3 bsdf_albedo(const MaterialPoint& mp);
 
 /// The first non-specular surface along a camera ray. Smooth mirrors and glass (delta BSDFs)
 /// are followed, up to 8 of them, so a mirror shows the albedo of what it reflects, as
@@ -42,11 +48,6 @@ struct AovImages {
     std::vector<float> position;  ///< XYZ
     std::vector<float> coverage;  ///< fraction of samples that hit a surface
 };
-
-/// Jittered samples per pixel of the AOVs that guide the denoiser: the one count that
-/// `ptcr render --denoise` and `--aov`, `ptcr converge` and the viewer all use, so that every
-/// one of them filters with the same guides.
-inline constexpr int kAovGuideSpp = 8;
 
 AovImages render_aovs(const RenderScene& scene, const Camera& camera, int spp, uint64_t seed = 0,
                       int threads = 0);

@@ -1,5 +1,7 @@
 #include "renderer/integrator/integrator.h"
 
+#include "renderer/integrator/aov.h"
+
 
 #include "renderer/lights/lights.h"
 #include "renderer/materials/material.h"
@@ -119,6 +121,20 @@ struct PathState {
     }
 };
 
+// The denoiser's guide at a surface vertex of a camera path: the first hit gives depth and
+// position, each vertex until the first non-specular one overwrites albedo and normal (so a
+// mirror shows what it reflects, as first_surface does for the AOV images).
+void record_guide(AovSample& g, const SurfaceInteraction& si, const MaterialPoint& mp, const Vec3& wo,
+                  const Ray& camera_ray) {
+    if (!g.hit) {
+        g.hit = true;
+        g.position = si.sp.p;
+        g.depth = glm::length(si.sp.p - camera_ray.o);
+    }
+    g.normal = glm::dot(mp.ns, wo) < 0.0f ? -mp.ns : mp.ns;
+    g.albedo = bsdf_albedo(mp);
+}
+
 // What a vertex in a medium leaves the path loop to do.
 enum class Step { Stop, Next, Surface };
 
@@ -227,15 +243,15 @@ PathIntegrator::PathIntegrator(const RenderScene& scene, IntegratorSettings sett
     if (media_ && camera_origin) camera_media_ = media_at(scene, *camera_origin);
 }
 
-Vec3 PathIntegrator::li(const Ray& camera_ray, Sampler& sampler,
-                        TraceCounters& counters) const {
-    return media_ ? li_impl<true>(camera_ray, sampler, counters)
-                  : li_impl<false>(camera_ray, sampler, counters);
+Vec3 PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters,
+                        AovSample* guide) const {
+    return media_ ? li_impl<true>(camera_ray, sampler, counters, guide)
+                  : li_impl<false>(camera_ray, sampler, counters, guide);
 }
 
 template <bool kMedia>
-Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
-                             TraceCounters& counters) const {
+Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters,
+                             AovSample* guide) const {
     constexpr uint32_t kDimsPerVertex = kMedia ? 10 : 8;
     // Starts inside the closed objects the camera is in.
     PathState p(camera_ray, camera_media_, settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1);
@@ -277,6 +293,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
             sampler.set_dimension(dim0);
         }
         MaterialPoint mp = scene_.eval_material(*si);
+        if (guide) record_guide(*guide, *si, mp, wo, camera_ray);
         if (mp.unlit) {
             p.add(p.beta * mp.emission, p.depth);
             break;
@@ -285,6 +302,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler,
         if (p.depth >= settings_.max_bounces) break;
 
         Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided);
+        if (guide && !bsdf.is_specular()) guide = nullptr;  // found: later vertices leave it
         float u_choose = sampler.get1d();
         Vec2 u_light = sampler.get2d();
         if (have_lights && !bsdf.is_specular())

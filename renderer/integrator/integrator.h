@@ -13,6 +13,7 @@
 namespace ptcr {
 
 class RenderScene;
+struct AovSample;
 
 /// What a pixel shows. Beauty is the path-traced image; the others are debug views.
 enum class DebugView {
@@ -61,7 +62,9 @@ public:
                    const Vec3* camera_origin = nullptr);
 
     /// Radiance along the camera ray. The sampler is positioned after the camera dimensions.
-    Vec3 li(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters) const;
+    /// With `guide`, also what the path found first for the denoiser (AovSample's meaning:
+    /// depth and position of the first hit, albedo and normal of the first non-specular one).
+    Vec3 li(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters, AovSample* guide = nullptr) const;
 
     /// First sampler dimension used by li (the camera uses the ones before it).
     static constexpr uint32_t kFirstDimension = 4;
@@ -70,7 +73,7 @@ private:
     /// The path tracer; kMedia adds medium tracking, free flights and NEE from medium points.
     /// Chosen once per integrator, so scenes without media pay nothing for them.
     template <bool kMedia>
-    Vec3 li_impl(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters) const;
+    Vec3 li_impl(const Ray& camera_ray, Sampler& sampler, TraceCounters& counters, AovSample* guide) const;
 
     const RenderScene& scene_;
     IntegratorSettings settings_;

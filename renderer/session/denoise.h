@@ -3,6 +3,12 @@
 // viewer's UI thread): the edge-avoiding à-trous wavelet filter of Dammertz et al. 2010 with
 // SVGF-style edge-stopping weights (luminance against the estimated noise, normals, depth),
 // applied to the albedo-demodulated image; and the seed's 3x3 median filter for fireflies.
+// The guides are the film's own (FilmSnapshot::guides, accumulated while rendering). The
+// filter runs on planar float rows with a 3x3 kernel per level and one vectorized loop
+// (tens of milliseconds at 1280x720: bench/denoise_bench.cpp); its output stays within each
+// channel's range over the raw image's 5x5 neighbourhood, so it never adds a colour the raw
+// image does not have.
+#include <memory>
 #include <vector>
 
 #include "renderer/integrator/aov.h"
@@ -11,7 +17,7 @@
 namespace ptcr {
 
 struct DenoiseSettings {
-    int iterations = 5;           ///< à-trous levels: the kernel spans 4 * 2^iterations pixels
+    int iterations = 5;           ///< à-trous levels: the kernel spans 2 * 2^iterations pixels
     float sigma_color = 4.0f;     ///< luminance weight: differences of sigma_color standard errors
     float sigma_normal = 64.0f;   ///< normal weight: max(0, n_p·n_q)^sigma_normal
     float sigma_depth = 1.0f;     ///< depth weight: in units of the local depth gradient
@@ -21,9 +27,29 @@ struct DenoiseSettings {
     bool operator==(const DenoiseSettings&) const = default;
 };
 
-/// The denoised image (RGB floats, rows top first) of a snapshot guided by its AOVs (same size).
-/// With mismatched AOVs (size), only the median step and a luminance-guided filter run.
-std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& aovs, const DenoiseSettings& s);
+/// The filter with its working memory (some 30 floats per pixel), kept between runs: a viewer
+/// that denoises every few frames reuses it instead of allocating and zeroing it each time.
+class Denoiser {
+public:
+    Denoiser();
+    ~Denoiser();
+    Denoiser(Denoiser&&) noexcept;
+    Denoiser& operator=(Denoiser&&) noexcept;
+    std::vector<float> run(const FilmSnapshot& snap, const DenoiseSettings& s);
+    std::vector<float> run(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s);
+    /// Into `out` (resized): a caller that keeps `out` as well allocates nothing per run.
+    void run(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s, std::vector<float>& out);
+
+private:
+    struct Workspace;
+    std::unique_ptr<Workspace> ws_;
+};
+
+/// The denoised image (RGB floats, rows top first) of a snapshot, guided by its own guides.
+std::vector<float> denoise(const FilmSnapshot& snap, const DenoiseSettings& s);
+/// The same with other guides (same size). With mismatched or empty guides (debug views), only
+/// the median step and a luminance-guided filter run.
+std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s);
 
 /// The seed's median filter: mix(pixel, component-wise median of its 3x3 neighbourhood,
 /// strength). Borders use the clamped neighbourhood.

@@ -1,11 +1,15 @@
 #pragma once
 // The accumulation film. Each pixel keeps double-precision sums of its samples and of their
 // squares, and its own sample count, so the mean stays exact over millions of samples and a
-// per-pixel variance is available for noise estimates.
+// per-pixel variance is available for noise estimates. It also sums the denoiser's guides
+// (albedo, normal, position and depth of each sample's first non-specular hit) as the samples
+// are traced, so denoising needs no pass of its own.
 #include <cstdint>
 #include <vector>
 
 #include "engine/math.h"
+#include "engine/scene_desc.h"
+#include "renderer/integrator/aov.h"
 
 namespace ptcr {
 
@@ -14,6 +18,9 @@ struct FilmPixel {
     double sum_sq[3] = {0, 0, 0};
     double sum_lum_sq = 0;  ///< squares of the samples' luminance (channels are correlated)
     uint64_t count = 0;
+    // Guide sums (float: guides need no more precision than the filter that reads them).
+    float albedo[3] = {0, 0, 0}, normal[3] = {0, 0, 0}, position[3] = {0, 0, 0};
+    float depth = 0, hits = 0;
 };
 
 /// A copy of the film's state, safe to read while rendering goes on.
@@ -25,6 +32,11 @@ struct FilmSnapshot {
     double mean_spp = 0.0;        ///< the mean per-pixel sample count (adaptive sampling varies it)
     std::vector<uint32_t> counts; ///< samples per pixel
     uint64_t passes = 0;
+    /// The sampler the samples came from: with Sobol points `variance` overstates the error.
+    SamplerKind sampler = SamplerKind::Independent;
+    /// The denoiser's guides: per pixel the mean albedo and normal over the samples, position
+    /// and depth over those that hit, coverage = the fraction that hit (AovImages' meaning).
+    AovImages guides;
     Vec3 pixel(int x, int y) const {
         size_t i = 3 * (static_cast<size_t>(y) * width + x);
         return {rgb[i], rgb[i + 1], rgb[i + 2]};
@@ -42,8 +54,17 @@ public:
 
     /// Adds one sample to pixel (x, y). Not thread-safe for the same pixel; different pixels
     /// may be written concurrently.
-    void add_sample(int x, int y, const Vec3& radiance) {
+    void add_sample(int x, int y, const Vec3& radiance, const AovSample* guide = nullptr) {
         FilmPixel& p = pixels_[static_cast<size_t>(y) * width_ + x];
+        if (guide && guide->hit) {
+            for (int c = 0; c < 3; ++c) {
+                p.albedo[c] += guide->albedo[c];
+                p.normal[c] += guide->normal[c];
+                p.position[c] += guide->position[c];
+            }
+            p.depth += guide->depth;
+            p.hits += 1.0f;
+        }
         for (int c = 0; c < 3; ++c) {
             double v = radiance[c];
             p.sum[c] += v;

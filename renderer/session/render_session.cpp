@@ -101,6 +101,7 @@ void RenderSession::publish(uint64_t passes) {
     FilmSnapshot s;
     film_.snapshot(s);
     s.passes = passes;
+    s.sampler = settings_.integrator.sampler;
     std::lock_guard<std::mutex> lock(snapshot_mutex_);
     published_ = std::move(s);
 }
@@ -199,8 +200,9 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end, const std:
                     Ray ray = camera_.generate_ray(static_cast<float>(x) + u_pix.x,
                                                    static_cast<float>(y) + u_pix.y, u_lens);
                     sampler.set_dimension(PathIntegrator::kFirstDimension);
+                    AovSample guide;
                     Vec3 L = debug ? debug_view_color(*scene_, view, ray, sampler, spread)
-                                   : integrator.li(ray, sampler, counters);
+                                   : integrator.li(ray, sampler, counters, &guide);
                     if (!is_finite(L)) {
                         ++invalid_total;
                         {
@@ -209,7 +211,7 @@ void RenderSession::render_pass(uint64_t spp_begin, uint64_t spp_end, const std:
                         }
                         L = Vec3(0.0f);  // counted and reported, recorded as black
                     }
-                    film_.add_sample(x, y, L);
+                    film_.add_sample(x, y, L, &guide);
                 }
                 samples_total += s_end - s_begin;
             }

@@ -178,11 +178,8 @@ TEST_CASE("Denoise settings change the shown image without restarting the render
     DisplayImage a = rc.image();
     CHECK(a.denoised);
     CHECK(rc.stats().denoised_spp == 16);
-    CHECK(rc.stats().aov_seconds > 0.0);
     CHECK(a.film->rgb != raw->rgb);
-    CHECK(a.film->rgb == denoise(*raw, render_aovs(*rc.baked_scene(), Camera(make_cornell_box().cameras.front(), 48, 32),
-                                                   kAovGuideSpp, s.seed, s.threads),
-                                 d.params));
+    CHECK(a.film->rgb == denoise(*raw, d.params));  // with the film's own guides
 
     d.params.strength = 0.5f;
     serial = a.serial;

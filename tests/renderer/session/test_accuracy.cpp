@@ -307,6 +307,7 @@ TEST_CASE("The denoiser keeps albedo and normal edges sharp", "[accuracy][denois
         INFO((split == 1 ? "albedo" : "normal") << " edge: squared error at the edge " << before << " -> " << after
                                                 << " (unguided " << unguided << ")");
         CHECK(after <= before);
+        CHECK(after < unguided);
         CHECK(compare_images(out, s.truth, 48, 32).relmse < 0.5 * compare_images(s.snap.rgb, s.truth, 48, 32).relmse);
     }
 }
