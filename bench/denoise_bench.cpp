@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     std::vector<float> out;
     for (int run = 0; run < 10; ++run) {
         auto t0 = clock_type::now();
-        denoiser.run(snap, snap.guides, DenoiseSettings{}, out);
+        denoiser.run(snap, snap.guide_images(), DenoiseSettings{}, out);
         kept.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
         t0 = clock_type::now();
         std::vector<float> out2 = denoise(snap, DenoiseSettings{});

@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
         if (snap.width != w) return 1;
     }
     double snap_ms = ms_since(t2) / copies;
+    auto t3 = clock_type::now();
+    for (int i = 0; i < copies; ++i)
+        if (s.published()->width != w) return 1;
+    double shared_ms = ms_since(t3) / copies;
     s.cancel();
     s.wait();
     std::sort(cancel_ms.begin(), cancel_ms.end());
@@ -59,5 +63,6 @@ int main(int argc, char** argv) {
     std::printf("  first pass published after   median %7.1f ms  max %7.1f ms\n", first_ms[first_ms.size() / 2], first_ms.back());
     std::printf("  cancel -> workers stopped     median %7.2f ms  max %7.2f ms\n", cancel_ms[cancel_ms.size() / 2], cancel_ms.back());
     std::printf("  snapshot copy                 mean   %7.2f ms\n", snap_ms);
+    std::printf("  published snapshot (shared)   mean   %7.4f ms\n", shared_ms);
     return 0;
 }

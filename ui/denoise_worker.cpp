@@ -76,7 +76,12 @@ void DenoiseWorker::loop() {
         if (job.film && job.film->width > 0 && job.film->height > 0) {
             const FilmSnapshot& in = *job.film;
             const auto t0 = Clock::now();
-            auto out = std::make_shared<FilmSnapshot>(in);
+            // The raw snapshot's figures with the denoised colours; not its guides, which the
+            // display does not need (half the snapshot's size).
+            auto out = std::make_shared<FilmSnapshot>();
+            out->width = in.width, out->height = in.height, out->passes = in.passes, out->sampler = in.sampler;
+            out->variance = in.variance, out->counts = in.counts;
+            out->min_spp = in.min_spp, out->mean_spp = in.mean_spp;
             out->rgb = denoise_image(in, job.settings, denoiser_);
             r.seconds = seconds_since(t0);
             r.spp = in.min_spp;

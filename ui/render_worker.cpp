@@ -275,7 +275,7 @@ void RenderController::Worker::poll_session() {
 // A completed pass: the newest snapshot goes on screen (unless a denoised image is shown), into
 // the noise history and, on the doubling schedule, to the denoiser.
 void RenderController::Worker::publish_pass(bool running, double session_seconds) {
-    auto snap = std::make_shared<const FilmSnapshot>(session_->snapshot());
+    std::shared_ptr<const FilmSnapshot> snap = session_->published();
     const double rse = relative_standard_error(*snap);
     const bool full = final_stage();
     if (full) {

@@ -26,7 +26,7 @@ constexpr long long kMaxPixels = 64ll * 1024 * 1024;
 // Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image: the
 // guides the film accumulated from the render's own camera paths.
 Failure write_aov_images(const FilmSnapshot& snap, const std::string& output) {
-    const AovImages& a = snap.guides;
+    const AovImages& a = snap.guide_images();
     std::filesystem::path base(output);
     base.replace_extension();
     auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {

@@ -262,13 +262,17 @@ std::vector<float> median_3x3(const std::vector<float>& rgb, int w, int h, float
     return out;
 }
 
-std::vector<float> denoise(const FilmSnapshot& snap, const DenoiseSettings& s) { return Denoiser().run(snap, snap.guides, s); }
+std::vector<float> denoise(const FilmSnapshot& snap, const DenoiseSettings& s) {
+    return Denoiser().run(snap, snap.guide_images(), s);
+}
 
 std::vector<float> denoise(const FilmSnapshot& snap, const AovImages& aovs, const DenoiseSettings& s) {
     return Denoiser().run(snap, aovs, s);
 }
 
-std::vector<float> Denoiser::run(const FilmSnapshot& snap, const DenoiseSettings& s) { return run(snap, snap.guides, s); }
+std::vector<float> Denoiser::run(const FilmSnapshot& snap, const DenoiseSettings& s) {
+    return run(snap, snap.guide_images(), s);
+}
 
 std::vector<float> Denoiser::run(const FilmSnapshot& snap, const AovImages& aovs, const DenoiseSettings& s) {
     std::vector<float> out;

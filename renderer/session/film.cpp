@@ -27,14 +27,15 @@ double Film::variance_of_mean(int x, int y, int c) const {
     return std::max(0.0, var) / n;
 }
 
-void Film::snapshot(FilmSnapshot& out) const {
-    out.width = width_;
-    out.height = height_;
+const AovImages& FilmSnapshot::guide_images() const {
+    static const AovImages kNone;
+    return guides ? *guides : kNone;
+}
+
+std::shared_ptr<const AovImages> Film::guides() const {
+    auto out = std::make_shared<AovImages>();
+    AovImages& g = *out;
     const size_t n = pixels_.size();
-    out.rgb.resize(3 * n);
-    out.variance.resize(n);
-    out.counts.resize(n);
-    AovImages& g = out.guides;
     g.width = width_;
     g.height = height_;
     g.albedo.resize(3 * n);
@@ -42,6 +43,28 @@ void Film::snapshot(FilmSnapshot& out) const {
     g.position.resize(3 * n);
     g.depth.resize(n);
     g.coverage.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const FilmPixel& p = pixels_[i];
+        const float inv = p.count ? static_cast<float>(1.0 / static_cast<double>(p.count)) : 0.0f;
+        const float inv_hits = p.hits > 0.0f ? 1.0f / p.hits : 0.0f;
+        for (int c = 0; c < 3; ++c) {
+            g.albedo[3 * i + c] = p.albedo[c] * inv;
+            g.normal[3 * i + c] = p.normal[c] * inv;
+            g.position[3 * i + c] = p.position[c] * inv_hits;
+        }
+        g.depth[i] = p.depth * inv_hits;
+        g.coverage[i] = p.hits * inv;
+    }
+    return out;
+}
+
+void Film::snapshot(FilmSnapshot& out, bool with_guides) const {
+    out.width = width_;
+    out.height = height_;
+    const size_t n = pixels_.size();
+    out.rgb.resize(3 * n);
+    out.variance.resize(n);
+    out.counts.resize(n);
     uint64_t min_spp = n ? std::numeric_limits<uint64_t>::max() : 0;
     double total = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -50,19 +73,11 @@ void Film::snapshot(FilmSnapshot& out) const {
         total += static_cast<double>(p.count);
         out.counts[i] = static_cast<uint32_t>(std::min<uint64_t>(p.count, 0xffffffffu));
         if (p.count == 0) {
-            for (int c = 0; c < 3; ++c) out.rgb[3 * i + c] = g.albedo[3 * i + c] = g.normal[3 * i + c] = g.position[3 * i + c] = 0.0f;
-            out.variance[i] = g.depth[i] = g.coverage[i] = 0.0f;
+            out.rgb[3 * i] = out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0.0f;
+            out.variance[i] = 0.0f;
             continue;
         }
         double cnt = static_cast<double>(p.count);
-        const float inv = static_cast<float>(1.0 / cnt), inv_hits = p.hits > 0.0f ? 1.0f / p.hits : 0.0f;
-        for (int c = 0; c < 3; ++c) {
-            g.albedo[3 * i + c] = p.albedo[c] * inv;
-            g.normal[3 * i + c] = p.normal[c] * inv;
-            g.position[3 * i + c] = p.position[c] * inv_hits;
-        }
-        g.depth[i] = p.depth * inv_hits;
-        g.coverage[i] = p.hits * inv;
         for (int c = 0; c < 3; ++c) out.rgb[3 * i + c] = static_cast<float>(p.sum[c] / cnt);
         double lum_mean = (0.2126 * p.sum[0] + 0.7152 * p.sum[1] + 0.0722 * p.sum[2]) / cnt;
         double lum_var = p.count > 1 ? std::max(0.0, (p.sum_lum_sq - cnt * lum_mean * lum_mean) / (cnt - 1.0)) / cnt : 0.0;
@@ -70,6 +85,7 @@ void Film::snapshot(FilmSnapshot& out) const {
     }
     out.min_spp = min_spp;
     out.mean_spp = n ? total / static_cast<double>(n) : 0.0;
+    if (with_guides) out.guides = guides();
 }
 
 }  // namespace ptcr

@@ -5,10 +5,12 @@
 // (albedo, normal, position and depth of each sample's first non-specular hit) as the samples
 // are traced, so denoising needs no pass of its own.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/math.h"
 #include "engine/scene_desc.h"
+#include "renderer/geometry/huge_pages.h"
 #include "renderer/integrator/aov.h"
 
 namespace ptcr {
@@ -36,7 +38,11 @@ struct FilmSnapshot {
     SamplerKind sampler = SamplerKind::Independent;
     /// The denoiser's guides: per pixel the mean albedo and normal over the samples, position
     /// and depth over those that hit, coverage = the fraction that hit (AovImages' meaning).
-    AovImages guides;
+    /// Shared and immutable: a session refreshes them when the sample count doubles (they
+    /// converge long before the image does) and on its last pass, and passes the same ones on
+    /// otherwise, so a pass does not copy 11 floats per pixel. Null: none.
+    std::shared_ptr<const AovImages> guides;
+    const AovImages& guide_images() const;
     Vec3 pixel(int x, int y) const {
         size_t i = 3 * (static_cast<size_t>(y) * width + x);
         return {rgb[i], rgb[i + 1], rgb[i + 2]};
@@ -80,12 +86,17 @@ public:
     /// Unbiased sample variance of one channel's samples, divided by n: the variance of the mean.
     double variance_of_mean(int x, int y, int channel) const;
 
-    /// Fills `out` (resized as needed) with the current means and variances.
-    void snapshot(FilmSnapshot& out) const;
+    /// Fills `out` (resized as needed) with the current means and variances; with
+    /// `with_guides` also new guide images (else out.guides is left as it is).
+    void snapshot(FilmSnapshot& out, bool with_guides = true) const;
+    /// The guide images of the current samples.
+    std::shared_ptr<const AovImages> guides() const;
 
 private:
     int width_ = 0, height_ = 0;
-    std::vector<FilmPixel> pixels_;
+    // On huge pages where Linux gives them: a 1280x720 film is ~100 MB, and 4 KiB pages cost
+    // a page fault each on first touch (renderer/geometry/huge_pages.h).
+    std::vector<FilmPixel, HugePageAllocator<FilmPixel>> pixels_;
 };
 
 }  // namespace ptcr

@@ -25,7 +25,7 @@ RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Cam
     if (film.width() != settings_.width || film.height() != settings_.height) return;
     film_ = std::move(film);
     publish(0);
-    spp_done_ = published_.min_spp;
+    spp_done_ = published_->min_spp;
 }
 
 Film RenderSession::take_film() {
@@ -53,6 +53,11 @@ void RenderSession::wait() {
 }
 
 FilmSnapshot RenderSession::snapshot() const {
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    return *published_;
+}
+
+std::shared_ptr<const FilmSnapshot> RenderSession::published() const {
     std::lock_guard<std::mutex> lock(snapshot_mutex_);
     return published_;
 }
@@ -97,13 +102,35 @@ std::vector<InvalidSample> RenderSession::invalid_samples() const {
     return invalid_list_;
 }
 
-void RenderSession::publish(uint64_t passes) {
-    FilmSnapshot s;
-    film_.snapshot(s);
-    s.passes = passes;
-    s.sampler = settings_.integrator.sampler;
-    std::lock_guard<std::mutex> lock(snapshot_mutex_);
-    published_ = std::move(s);
+void RenderSession::publish(uint64_t passes, bool final_pass) {
+    // Fill the snapshot published before the last one when no reader holds it any more (its
+    // buffers are already allocated and paged in), else a new one.
+    std::shared_ptr<FilmSnapshot> s;
+    if (spare_ && spare_.use_count() == 1) s = std::move(spare_);
+    else s = std::make_shared<FilmSnapshot>();
+    spare_.reset();
+    // New guides when the sample count has doubled since the last ones, and on the last pass;
+    // otherwise the previous ones, shared.
+    const uint64_t spp = film_.width() > 0 ? film_.pixel(0, 0).count : 0;
+    const bool fresh_guides = !guides_ || final_pass || spp >= 2 * guides_spp_;
+    film_.snapshot(*s, fresh_guides);
+    if (fresh_guides) {
+        guides_ = s->guides;
+        guides_spp_ = std::max<uint64_t>(spp, 1);
+    } else {
+        s->guides = guides_;
+    }
+    s->passes = passes;
+    s->sampler = settings_.integrator.sampler;
+    std::shared_ptr<const FilmSnapshot> old;
+    {
+        std::lock_guard<std::mutex> lock(snapshot_mutex_);
+        old = std::move(published_);
+        published_ = s;
+    }
+    // Recycle the old one only if this session is its last holder (const_pointer_cast is safe:
+    // nobody else can read it then, and it was created non-const here).
+    if (old && old.use_count() == 1) spare_ = std::const_pointer_cast<FilmSnapshot>(old);
 }
 
 void RenderSession::render_loop() {
@@ -113,7 +140,7 @@ void RenderSession::render_loop() {
     uint64_t done = spp_done_.load();
     const uint64_t warm_up = std::max<uint64_t>(2, settings_.adaptive.uniform_spp);
     if (settings_.adaptive.enabled && done >= warm_up)
-        done = std::max(done, static_cast<uint64_t>(std::floor(published_.mean_spp)));
+        done = std::max(done, static_cast<uint64_t>(std::floor(published_->mean_spp)));
     uint64_t pass_spp = std::clamp<uint64_t>(done, 1, settings_.max_pass_spp);
     double seconds_per_spp = 0.0;
     const uint64_t target = settings_.spp;
@@ -135,8 +162,8 @@ void RenderSession::render_loop() {
         auto t0 = clock::now();
         if (settings_.adaptive.enabled && done >= warm_up) {
             // Adaptive: the pass's samples go by the published state (means and variances).
-            FilmSnapshot snap = snapshot();
-            std::vector<uint32_t> extra = adaptive_allocation(snap, n, settings_.adaptive, passes_.load());
+            const std::shared_ptr<const FilmSnapshot> snap = published();
+            std::vector<uint32_t> extra = adaptive_allocation(*snap, n, settings_.adaptive, passes_.load());
             render_pass(0, 0, &extra);
         } else {
             // Uniform passes end exactly at the adaptive warm-up count.
@@ -152,10 +179,13 @@ void RenderSession::render_loop() {
         ++passes_;
         pass_spp = std::min<uint64_t>(2 * pass_spp, settings_.max_pass_spp);
         if (settings_.noise_target > 0.0) {
-            FilmSnapshot snap = snapshot();
-            if (snap.min_spp >= 4) noise = estimate_noise(snap).rel_noise;
+            const std::shared_ptr<const FilmSnapshot> snap = published();
+            if (snap->min_spp >= 4) noise = estimate_noise(*snap).rel_noise;
         }
     }
+    // A finished render publishes its last image once more with the guides of all its samples
+    // (the image is the same; its guides may be from up to half the samples).
+    if (!cancel_.load() && passes_.load() > 0 && guides_spp_ < done) publish(passes_.load(), true);
     stop_reason_ = cancel_.load() ? StopReason::None : why;
     finished_ = !cancel_.load();
     seconds_ = std::chrono::duration<double>(clock::now() - t_start_).count();

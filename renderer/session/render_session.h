@@ -90,6 +90,10 @@ public:
 
     /// Copies the latest published film state (after the last completed pass).
     FilmSnapshot snapshot() const;
+    /// The same without a copy: the published snapshot itself, immutable (never null). A
+    /// viewer that shows every pass takes this: the snapshot with its guides is some 80 bytes
+    /// per pixel, and copying fresh memory costs page faults on every pass.
+    std::shared_ptr<const FilmSnapshot> published() const;
     RenderProgress progress() const;
     std::vector<InvalidSample> invalid_samples() const;
     const RenderSettings& settings() const { return settings_; }
@@ -105,7 +109,8 @@ private:
     /// Renders samples [spp_begin, spp_end) of every pixel, or with `extra` (adaptive
     /// sampling), extra[pixel] samples after the pixel's current count.
     void render_pass(uint64_t spp_begin, uint64_t spp_end, const std::vector<uint32_t>* extra = nullptr);
-    void publish(uint64_t passes);
+    /// Publishes the film's state; `final_pass` forces guides of all samples.
+    void publish(uint64_t passes, bool final_pass = false);
 
     std::shared_ptr<const RenderScene> scene_;
     Camera camera_;
@@ -122,7 +127,10 @@ private:
     std::atomic<double> seconds_{0.0};
 
     mutable std::mutex snapshot_mutex_;
-    FilmSnapshot published_;
+    std::shared_ptr<const FilmSnapshot> published_ = std::make_shared<const FilmSnapshot>();
+    std::shared_ptr<FilmSnapshot> spare_;  ///< the previous publication, reused once nobody holds it
+    std::shared_ptr<const AovImages> guides_;  ///< the newest published guides
+    uint64_t guides_spp_ = 0;                  ///< the samples per pixel they were made from
     mutable std::mutex invalid_mutex_;
     std::vector<InvalidSample> invalid_list_;
 };

@@ -47,7 +47,8 @@ double mean_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
 
 TEST_CASE("The film's guides are the AOV pass's images, from the render's own paths", "[denoise][aov]") {
     const Rendered r = render_cornell(64, 3);
-    const AovImages& g = r.snap.guides;
+    REQUIRE(r.snap.guides);
+    const AovImages& g = *r.snap.guides;
     const AovImages a = render_aovs(*r.scene, r.camera, 64, 0);
     REQUIRE(g.width == kW);
     REQUIRE(g.height == kW);
@@ -89,7 +90,8 @@ TEST_CASE("The denoiser never adds a colour the raw image does not have", "[deno
     FilmSnapshot s;
     s.width = w, s.height = h, s.min_spp = 8;
     s.rgb.resize(3 * n), s.variance.resize(n), s.counts.assign(n, 8);
-    AovImages& g = s.guides;
+    auto guides = std::make_shared<AovImages>();
+    AovImages& g = *guides;
     g.width = w, g.height = h;
     g.albedo.resize(3 * n), g.normal.resize(3 * n), g.position.assign(3 * n, 0.0f);
     g.depth.assign(n, 2.0f), g.coverage.assign(n, 1.0f);
@@ -107,6 +109,7 @@ TEST_CASE("The denoiser never adds a colour the raw image does not have", "[deno
             const float l = 0.2126f * s.rgb[3 * i] + 0.7152f * s.rgb[3 * i + 1] + 0.0722f * s.rgb[3 * i + 2];
             s.variance[i] = 0.25f * l * l / 8.0f;
         }
+    s.guides = guides;
     const std::vector<float> out = denoise(s, DenoiseSettings{});
     double red = 0, green = 0;
     for (int y = 0; y < h; ++y)
@@ -134,12 +137,38 @@ TEST_CASE("Non-finite pixels and guides do not spread", "[denoise]") {
     r.snap.rgb[3 * (10 * kW + 10)] = nan;
     r.snap.rgb[3 * (20 * kW + 5) + 1] = inf;
     r.snap.variance[12 * kW + 12] = inf;
-    r.snap.guides.albedo[3 * (3 * kW + 3)] = nan;
-    r.snap.guides.normal[3 * (4 * kW + 4)] = inf;
-    r.snap.guides.depth[5 * kW + 5] = nan;
+    auto g = std::make_shared<AovImages>(r.snap.guide_images());
+    g->albedo[3 * (3 * kW + 3)] = nan;
+    g->normal[3 * (4 * kW + 4)] = inf;
+    g->depth[5 * kW + 5] = nan;
+    r.snap.guides = g;
     const std::vector<float> out = denoise(r.snap, DenoiseSettings{});
     for (float v : out) REQUIRE(std::isfinite(v));
     double sum = 0;
     for (float v : out) sum += double(v);
     CHECK(sum > 0.0);
+}
+
+TEST_CASE("A session refreshes the guides as the samples double and on its last pass", "[denoise][session]") {
+    // Passes of 1, 2, 4, 8, 8, 8, 8 spp (39 in all): the snapshots between doublings share
+    // their guides; the finished session's are of all 39 samples.
+    SceneDesc desc = make_cornell_box();
+    auto scene = test::bake_clean(desc, {});
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.spp = 39;
+    rs.max_pass_spp = 8;
+    RenderSession session(scene, Camera(desc.cameras.at(0), 16, 16), rs);
+    session.run();
+    const auto last = session.published();
+    REQUIRE(last->guides);
+    REQUIRE(last->min_spp == 39);
+    // The final guides are the film's own of all samples: the same as a fresh Film::guides().
+    Film film = session.take_film();
+    const auto direct = film.guides();
+    CHECK(last->guides->albedo == direct->albedo);
+    CHECK(last->guides->depth == direct->depth);
+    // A snapshot's copy shares its guides instead of copying them.
+    const FilmSnapshot copy = *last;
+    CHECK(copy.guides.get() == last->guides.get());
 }
