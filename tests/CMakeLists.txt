@@ -104,6 +104,8 @@ ptcr_cli_test(sky_render 0 "wrote .*sky.png" render builtin:furnace --sky --sun-
 ptcr_cli_test(bad_turbidity 2 "--turbidity must be" render builtin:furnace --turbidity 50)
 ptcr_cli_test(bad_sun_elevation 2 "--sun-elevation must be" render builtin:furnace --sun-elevation nan)
 ptcr_cli_test(env_and_sky 2 "exclusive" render builtin:furnace --sky --env x.hdr)
+add_test(NAME cli.env_default_lighting COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/env_default_lighting.sh ${ptcr_bin})
+set_tests_properties(cli.env_default_lighting PROPERTIES LABELS "cli")
 # Accuracy options (docs/accuracy-vs-time.md).
 ptcr_cli_test(bad_light_strategy 2 "--light-strategy" render builtin:cornell --light-strategy foo)
 ptcr_cli_test(bad_noise_target 2 "--noise-target" render builtin:cornell --noise-target -1)

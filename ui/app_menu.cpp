@@ -241,7 +241,8 @@ void App::poll_load() {
             // A model's default daylight goes with its sun: the map lights the scene alone.
             if (has_default_model_lighting(s)) {
                 s.sun.enabled = false;
-                message("the default sun is off: the environment map lights the scene (Environment panel: Sun)");
+                s.background.intensity = 1.0f;  // the default sky's 3x fill is not the map's scale
+                message("the default sun is off: the environment map lights the scene at intensity 1 (Environment panel)");
             }
             r.image->name = job->path;
             s.background.kind = BackgroundDesc::Kind::Map;

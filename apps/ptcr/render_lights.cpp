@@ -4,6 +4,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "engine/background.h"
+#include "engine/scene_loader.h"
 
 namespace ptcr::cli {
 
@@ -30,6 +31,13 @@ Failure check_light_options(const RenderOptions& o) {
 
 void apply_light_options(SceneDesc& s, const RenderOptions& o, Diagnostics& diag) {
     BackgroundDesc& bg = s.background;
+    // A model without lights got the default daylight (a sky at 3x with its sun). --env and
+    // --sky replace it: their intensity is 1 unless --env-intensity says otherwise, and a map
+    // lights the scene alone (the default sun goes, unless --sun-elevation/--sun-azimuth).
+    if ((o.sky || !o.env.empty()) && has_default_model_lighting(s)) {
+        bg.intensity = 1.0f;
+        if (!o.env.empty() && !o.sun_elevation && !o.sun_azimuth) s.sun.enabled = false;
+    }
     if (o.sky) {
         bg.kind = BackgroundDesc::Kind::Sky;
         bg.color = Vec3(1.0f);
