@@ -22,4 +22,8 @@ printf 'newmtl white\nKd 0.8 0.8 0.8\n' > "$d/plane.mtl"
 "$ptcr" render "$d/plane.obj" --env "$d/white.pfm" --spp 16 --width 16 --height 16 -q -o "$d/a.pfm" --stats "$d/s.json"
 if grep -q '"sun"' "$d/s.json"; then echo "the default sun stayed on under --env"; cat "$d/s.json"; exit 1; fi
 grep -q '"environment_map"' "$d/s.json" || { echo "no environment map"; cat "$d/s.json"; exit 1; }
+# Intensity 1: the background pixels are 1 and the plane below, so the image mean is at most 1
+# (at the default sky's 3x it would be near 3).
+mean=$("$(dirname "$ptcr")/ptcr_image_compare" "$d/a.pfm" "$d/a.pfm" | awk '$1 == "red" {print $2}')
+awk -v m="$mean" 'BEGIN { exit !(m > 0.5 && m <= 1.001) }' || { echo "image mean $mean: not lit at intensity 1"; exit 1; }
 echo "ok"
