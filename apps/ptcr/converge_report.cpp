@@ -78,7 +78,7 @@ Failure write_converge_outputs(const ConvergeOptions& o, const std::vector<Conve
     md << width << "x" << height << " pixels; reference: " << reference_note << "; budget " << o.budget
        << " s per configuration; renders at 1, 2, 4, ... samples per pixel, each from scratch, timed "
        << (o.cpu_time ? "in CPU seconds of all threads (`--cpu-time`)" : "in wall-clock seconds")
-       << " without scene loading; denoising includes its AOV pass.\n\n";
+       << " without scene loading; denoising includes the filter (its guides come from the film: no extra pass).\n\n";
     md << "relMSE is the mean of (x - r)^2 / (r^2 + 0.01) over pixels and channels; efficiency is "
           "1 / (relMSE x seconds) at the last render (higher is better); the times to reach a relMSE "
           "are interpolated in log-log between renders.";
