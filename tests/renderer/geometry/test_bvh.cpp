@@ -49,7 +49,7 @@ TEST_CASE("BVH closest hit equals brute force on random triangle soups", "[bvh][
         Bvh bvh;
         bvh.build(bounds);
         REQUIRE(bvh.prim_order().size() == soup.tris.size());
-        int hits = 0;
+        int hits = 0, ties = 0;
         for (int i = 0; i < 4000; ++i) {
             Ray r;
             r.o = rng.in_box(-15, 15);
@@ -77,8 +77,17 @@ TEST_CASE("BVH closest hit equals brute force on random triangle soups", "[bvh][
             REQUIRE(t_bvh == t_bf);
             if (t_bf < kInfinity) {
                 ++hits;
-                // Ties at exactly equal t may pick either triangle; the distance must agree.
-                if (prim_bvh != prim_bf) CHECK(t_bvh == t_bf);
+                // Ties at exactly equal t may pick either triangle: then the BVH's triangle
+                // itself must be hit at that distance (a wrong primitive reported with the
+                // right t fails here).
+                if (prim_bvh != prim_bf) {
+                    ++ties;
+                    REQUIRE(prim_bvh < soup.tris.size());
+                    const auto& tv = soup.tris[prim_bvh];
+                    auto h = intersect_triangle(r, kInfinity, tv.p0, tv.p1, tv.p2);
+                    REQUIRE(h);
+                    CHECK(h->t == t_bf);
+                }
             }
             bool any = bvh.traverse_any(r, kInfinity, [&](uint32_t p, float tmax) {
                 return intersect_triangle(r, tmax, soup.tris[p].p0, soup.tris[p].p1, soup.tris[p].p2).has_value();
@@ -86,6 +95,7 @@ TEST_CASE("BVH closest hit equals brute force on random triangle soups", "[bvh][
             REQUIRE(any == (t_bf < kInfinity));
         }
         if (n >= 64) CHECK(hits > 100);  // the test exercises real hits
+        CHECK(ties <= hits / 20 + 2);     // exact ties are rare in a random soup
     }
 }
 

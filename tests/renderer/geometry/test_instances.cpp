@@ -255,7 +255,22 @@ TEST_CASE("Emissive instances: light triangles are in world space", "[instances]
         REQUIRE(h);
         CHECK(h->info.light >= 0);
     }
-    CHECK(area > 4.0);  // the ellipsoid's area is larger than the unit sphere mesh's (~12)
+    // The lights' area is the transformed mesh's, computed here from the description: a
+    // dropped or misapplied scale (the unscaled mesh has ~12, this ellipsoid ~15) fails.
+    const MeshDesc& mesh = s.meshes[0];
+    double expected = 0.0, unscaled = 0.0;
+    for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+        Vec3d p[3], q[3];
+        for (int k = 0; k < 3; ++k) {
+            q[k] = Vec3d(mesh.positions[mesh.indices[i + size_t(k)]]);
+            p[k] = transform_point(o.transform, q[k]);
+        }
+        expected += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+        unscaled += 0.5 * glm::length(glm::cross(q[1] - q[0], q[2] - q[0]));
+    }
+    INFO("light area " << area << ", transformed mesh " << expected << ", unscaled " << unscaled);
+    CHECK(area == Approx(expected).epsilon(1e-4));
+    CHECK(std::fabs(expected - unscaled) > 0.1 * unscaled);  // the scale matters here
 }
 
 TEST_CASE("Refit: moved vertices keep exact hits on both node widths", "[instances][refit][bvh]") {

@@ -90,6 +90,7 @@ TEST_CASE("Wide BVH closest hit equals brute force (SIMD and scalar paths)", "[b
         auto brute = bake(s, false, false);
         for (bool scalar : {false, true}) {
             auto wide = bake(s, true, scalar);
+            int ties = 0;
             test::Rng rr(100 + uint64_t(trial));
             for (int i = 0; i < 4000; ++i) {
                 Ray r = random_ray(rr, i);
@@ -99,10 +100,21 @@ TEST_CASE("Wide BVH closest hit equals brute force (SIMD and scalar paths)", "[b
                 REQUIRE(hw.has_value() == hb.has_value());
                 if (!hw) continue;
                 REQUIRE(hw->t == hb->t);
-                // Same primitive, unless another one lies at exactly the same distance (a tie).
-                if (hw->prim != hb->prim) REQUIRE(hw->t == hb->t);
-                else REQUIRE(hw->sp.p == hb->sp.p);
+                // Same primitive and point, unless another primitive lies at exactly the same
+                // distance (a tie): then the wide BVH's primitive must itself be hit there.
+                if (hw->prim != hb->prim) {
+                    ++ties;
+                    if (hw->prim < wide->triangle_count()) {
+                        const TriangleVerts tv = wide->triangle(hw->prim);
+                        auto h = intersect_triangle(r, kInfinity, tv.p0, tv.p1, tv.p2);
+                        REQUIRE(h);
+                        CHECK(std::fabs(h->t - hw->t) <= 1e-4f * hw->t);
+                    }
+                } else {
+                    REQUIRE(hw->sp.p == hb->sp.p);
+                }
             }
+            CHECK(ties <= 40);  // exact ties are rare among 4000 random rays
         }
     }
 }

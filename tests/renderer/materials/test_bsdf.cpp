@@ -187,7 +187,7 @@ TEST_CASE("eval, pdf and sample agree", "[bsdf]") {
                 INFO(c.name);
                 REQUIRE(bs->pdf == Approx(b.pdf(wo, bs->wi)).epsilon(1e-3).margin(1e-6));
                 Vec3 f = b.eval(wo, bs->wi);
-                REQUIRE(bs->f.x == Approx(f.x).epsilon(1e-3).margin(1e-6));
+                for (int ch = 0; ch < 3; ++ch) REQUIRE(bs->f[ch] == Approx(f[ch]).epsilon(1e-3).margin(1e-6));
             }
         }
     }
