@@ -44,6 +44,7 @@ TEST_CASE("Cornell box at 4096 spp has no invalid samples and agrees with an ind
         rs.width = rs.height = 48;
         rs.spp = spp;
         rs.seed = seed;
+        rs.integrator.sampler = SamplerKind::Independent;  // z^2 needs a calibrated variance estimate
         RenderSession s(scene, Camera(desc.cameras[0], 48, 48), rs);
         s.run();
         REQUIRE(s.progress().invalid_samples == 0);
@@ -73,6 +74,7 @@ FilmSnapshot render_builtin(const SceneDesc& d, const std::shared_ptr<const Rend
     rs.spp = spp;
     rs.seed = seed;
     rs.integrator.all_effects_kernel = all_effects;
+    rs.integrator.sampler = SamplerKind::Independent;  // z^2 needs a calibrated variance estimate
     return test::render_film(scene, d.cameras.at(0), rs);
 }
 }  // namespace
@@ -88,7 +90,7 @@ TEST_CASE("Specialized and all-effects kernels agree statistically on every buil
         FilmSnapshot a = render_builtin(*d, scene, size, 64, 1, false);
         FilmSnapshot c = render_builtin(*d, scene, size, 64, 2, true);
         double z2 = 0;
-        int n = 0;
+        int n = 0, exact = 0;
         for (int by = 0; by < size; by += blk)
             for (int bx = 0; bx < size; bx += blk) {
                 double da = 0, dc = 0, va = 0, vc = 0;
@@ -104,11 +106,17 @@ TEST_CASE("Specialized and all-effects kernels agree statistically on every buil
                         va += double(a.variance[i]);
                         vc += double(c.variance[i]);
                     }
-                if (va + vc <= 1e-12) continue;
+                if (va + vc <= 1e-12) {
+                    // A noiseless block (the furnace's exact answer): both kernels give it.
+                    CHECK(std::fabs(da - dc) <= 1e-4 * (1.0 + std::fabs(da)));
+                    ++exact;
+                    continue;
+                }
                 z2 += (da - dc) * (da - dc) / (va + vc);
                 ++n;
             }
-        INFO(b.name << ": mean z^2 " << (n ? z2 / n : 0.0) << " over " << n << " blocks");
+        INFO(b.name << ": mean z^2 " << (n ? z2 / n : 0.0) << " over " << n << " blocks, " << exact << " noiseless");
+        REQUIRE(n + exact == (size / blk) * (size / blk));  // every block compared one way or the other
         if (n > 0) CHECK(z2 / n < 2.0);
     }
 }
