@@ -265,9 +265,6 @@ int run_render(const RenderOptions& o) {
     bake.background_override = background;
     bake.use_bvh = !o.no_bvh;
     Diagnostics diag;
-    // The default daylight of a model without lights goes, sun included, when another
-    // environment is asked for.
-    if ((background || !o.env.empty()) && has_default_model_lighting(*desc)) desc->sun.enabled = false;
     apply_light_options(*desc, o, diag);
     auto t_bake = std::chrono::steady_clock::now();
     auto scene = RenderScene::bake(*desc, bake, diag);

@@ -31,12 +31,12 @@ Failure check_light_options(const RenderOptions& o) {
 
 void apply_light_options(SceneDesc& s, const RenderOptions& o, Diagnostics& diag) {
     BackgroundDesc& bg = s.background;
-    // A model without lights got the default daylight (a sky at 3x with its sun). --env and
-    // --sky replace it: their intensity is 1 unless --env-intensity says otherwise, and a map
-    // lights the scene alone (the default sun goes, unless --sun-elevation/--sun-azimuth).
-    if ((o.sky || !o.env.empty()) && has_default_model_lighting(s)) {
+    // A model without lights got the default daylight (a sky at 3x with its sun). --env, --sky
+    // and --background replace it: at intensity 1 unless --env-intensity says otherwise, and
+    // without the default sun (--sky and the --sun-* options turn a sun on again below).
+    if ((o.sky || !o.env.empty() || !o.background.empty()) && has_default_model_lighting(s)) {
         bg.intensity = 1.0f;
-        if (!o.env.empty() && !o.sun_elevation && !o.sun_azimuth) s.sun.enabled = false;
+        s.sun.enabled = false;
     }
     if (o.sky) {
         bg.kind = BackgroundDesc::Kind::Sky;
