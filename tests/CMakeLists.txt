@@ -10,6 +10,7 @@ add_executable(ptcr_tests
   renderer/geometry/test_bvh.cpp
   renderer/geometry/test_wide_bvh.cpp
   renderer/geometry/test_instances.cpp
+  renderer/geometry/test_flatten.cpp
   renderer/geometry/test_geometry.cpp
   renderer/sampling/test_sampling.cpp
   renderer/sampling/test_sobol.cpp

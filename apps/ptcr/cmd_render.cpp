@@ -77,6 +77,10 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--exposure", o.exposure, "Exposure in EV for PNG output (default 0)");
     cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default), agx");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
+    cmd->add_option("--flatten", o.flatten,
+                    "Copy mesh objects into one world-space BVH, smallest first, up to this many triangles "
+                    "(default 262144; 0: every mesh object is an instance, to measure what flattening buys)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--denoise", o.denoise, "Denoise (à-trous wavelet guided by albedo, normal, depth); "
                   "the raw image also goes to OUTPUT.raw.exr");
     cmd->add_option("--denoise-iterations", o.denoise_iterations, "À-trous levels (default 5)")->check(CLI::Range(1, 10));
@@ -223,6 +227,7 @@ Failure write_stats(const RenderOptions& o, const std::string& output, const Ren
     j["lights"] = scene.lights().size();
     j["sky_bake_seconds"] = scene.lighting().sky_bake_seconds;
     j["bvh_nodes"] = scene.bvh_summary().nodes;
+    j["instances"] = scene.bvh_summary().instances;
     j["bvh"] = use_bvh;
     std::string tmp = o.stats + ".tmp-ptcr";
     {
@@ -264,6 +269,7 @@ int run_render(const RenderOptions& o) {
     BakeOptions bake;
     bake.background_override = background;
     bake.use_bvh = !o.no_bvh;
+    if (o.flatten >= 0) bake.flatten_triangles = static_cast<size_t>(o.flatten);
     Diagnostics diag;
     apply_light_options(*desc, o, diag);
     auto t_bake = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ struct RenderOptions {
     double exposure = 0.0;
     std::string tonemap;  ///< empty: neutral, or none for debug views
     bool no_bvh = false;
+    long long flatten = -1;      ///< --flatten: triangle budget of the flat geometry (-1: default)
     bool denoise = false;        ///< --denoise: write the denoised image, the raw one as OUTPUT.raw.exr
     int denoise_iterations = 5;  ///< --denoise-iterations
     double denoise_median = 0.0; ///< --denoise-median: 3x3 median blend before the wavelet filter

@@ -43,15 +43,18 @@ struct Affine3 {
     Vec3 point_error(const Vec3& p, const Vec3& err) const;
 };
 
-/// What a static shape was baked from: if every key matches, the static geometry is reused.
+/// What one piece of the flat (world-space) geometry was baked from: a quad, a box, or a mesh
+/// object copied into world space (`mesh`, compared by identity; see CowList). If every key
+/// matches, the flat geometry is reused.
 struct StaticShapeKey {
     ShapeKind shape;
     Mat4d transform;
     int32_t material, object;
+    std::shared_ptr<const MeshDesc> mesh;  ///< ShapeKind::Mesh only
     bool operator==(const StaticShapeKey&) const = default;
 };
 
-/// One mesh's geometry in its own space (or, for the static part, in world space).
+/// One mesh's geometry in its own space (or, for the flat part, in world space).
 struct MeshGeometry {
     std::vector<TriangleVerts> tris;
     std::vector<uint32_t> vidx;  ///< 3 per triangle into the attribute arrays; empty: none
@@ -59,9 +62,9 @@ struct MeshGeometry {
     std::vector<Vec2> uvs, uvs1;
     std::vector<Vec4> tangents;  ///< xyz unit tangent, w sign; zero when unknown
     std::vector<Vec4> colors;
-    /// Static geometry only (otherwise empty): material and object per triangle.
+    /// Flat geometry only (otherwise empty): material and object per triangle.
     std::vector<int32_t> tri_material, tri_object;
-    std::vector<StaticShapeKey> static_key;  ///< what the static geometry was built from
+    std::vector<StaticShapeKey> static_key;  ///< what the flat geometry was built from
     WideBvh bvh;
     Aabb bounds;
     size_t skipped = 0;   ///< triangles dropped for bad indices or non-finite positions
@@ -83,7 +86,7 @@ struct MeshGeometry {
 std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh,
                                                   const MeshGeometry* previous = nullptr, bool* refit = nullptr);
 
-/// Appends `mesh` transformed by `m` to world-space geometry `g` (the static part), with the
+/// Appends `mesh` transformed by `m` to world-space geometry `g` (the flat part), with the
 /// same conventions as build_mesh_geometry (mirror transforms keep the authored facing).
 void append_world_mesh(MeshGeometry& g, const MeshDesc& mesh, const Mat4d& m, int32_t material, int32_t object);
 

@@ -1,14 +1,19 @@
 #pragma once
 // The baked scene's geometry in two levels, and its ray queries.
 //
-// Every mesh object is an instance: a transform and a material over the mesh's own geometry
-// (renderer/geometry/mesh_geometry.h: object-space triangles, shading attributes and a wide
-// BVH), shared by all objects that use the mesh. Quads and boxes are flattened into one
-// world-space "static" geometry (instance 0 when present). A top-level wide BVH holds the
-// instances and the analytic spheres. Baking with `reuse` (the previous bake of the same
-// document) keeps every mesh geometry whose MeshDesc is unchanged (CowList identity) and the
-// static geometry when no quad or box changed: moving an object rebuilds only the top level,
-// whatever the size of its mesh.
+// Small mesh objects are copied into one world-space "flat" geometry together with the quads
+// and boxes (instance 0 when present), so that a scene of many small parts (a glTF assembly)
+// is one BVH without overlapping instance boxes and without transforming rays: mesh objects
+// join it smallest first while the flat geometry stays within `flatten_triangles` triangles.
+// Every other mesh object is an instance: a transform and a material over the mesh's own
+// geometry (renderer/geometry/mesh_geometry.h: object-space triangles, shading attributes and a
+// wide BVH), shared by all objects that use the mesh. A top-level wide BVH holds the instances
+// and the analytic spheres. Which objects are flat depends on the document only, so a bake
+// with `reuse` gives the same hits as a fresh one. Baking with `reuse` (the previous bake of
+// the same document) keeps every mesh geometry whose MeshDesc is unchanged (CowList identity)
+// and the flat geometry when none of its pieces changed: moving an instanced object rebuilds
+// only the top level, whatever the size of its mesh; moving a flat one rebuilds the flat
+// geometry (bounded by the budget: about 0.1 s at the default).
 //
 // Primitive ids: triangles over all instances first (global ids 0..triangle_count()-1, in
 // instance order), then the spheres.
@@ -53,12 +58,16 @@ inline int32_t render_material_index(const SceneDesc& desc, MaterialId id) {
 
 class SceneGeometry {
 public:
-    /// Bakes the visible objects of `desc`: spheres stay analytic, quads and boxes join the
-    /// static geometry, meshes become instances. Objects with non-finite or degenerate
-    /// transforms or bad mesh indices are skipped with a warning in `diag`. Adds the Spheres and
-    /// ShadingNormals effects when present. `reuse`: the geometry of an earlier bake.
+    /// Bakes the visible objects of `desc`: spheres stay analytic, quads, boxes and small
+    /// meshes (up to `flatten_triangles` in all; 0: none) join the flat geometry, other meshes
+    /// become instances. Objects with non-finite or degenerate transforms or bad mesh indices
+    /// are skipped with a warning in `diag`. Adds the Spheres and ShadingNormals effects when
+    /// present. `reuse`: the geometry of an earlier bake.
     static SceneGeometry bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
-                              Diagnostics& diag, EffectSet& effects);
+                              Diagnostics& diag, EffectSet& effects, size_t flatten_triangles = kDefaultFlattenTriangles);
+    /// Default budget of the flat geometry: its rebuild after moving a flat object takes about
+    /// 0.1 s on two cores.
+    static constexpr size_t kDefaultFlattenTriangles = size_t(1) << 18;
 
     /// Light ids per primitive, from the light list built over this geometry (bake only):
     /// `light_of_tri` per instance (empty: no light in it), `sphere_light` per sphere.
@@ -111,7 +120,8 @@ private:
     size_t instance_of(uint32_t prim) const;
     SurfaceInteraction make_interaction(const HitCtx& h, float t) const;
     // Bake steps (scene_geometry_bake.cpp).
-    void bake_static(const std::vector<StaticShapeKey>& keys, const SceneGeometry* reuse);
+    void bake_flat(const std::vector<StaticShapeKey>& keys, const SceneGeometry* reuse, const FileLoc& loc,
+                   Diagnostics& diag);
     void bake_instances(const SceneDesc& desc, const std::vector<size_t>& mesh_objects, const SceneGeometry* reuse,
                         const FileLoc& loc, Diagnostics& diag);
     void build_top_level();

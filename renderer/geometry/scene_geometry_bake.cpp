@@ -1,5 +1,6 @@
-// SceneGeometry::bake: which objects go where, the static geometry, the mesh instances and the
+// SceneGeometry::bake: which objects go where, the flat geometry, the mesh instances and the
 // top-level BVH (renderer/geometry/scene_geometry.h).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <unordered_map>
@@ -22,10 +23,11 @@ bool finite_transform(const Mat4d& m) {
 }  // namespace
 
 SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
-                                  Diagnostics& diag, EffectSet& effects) {
+                                  Diagnostics& diag, EffectSet& effects, size_t flatten_triangles) {
     SceneGeometry g;
-    // Which objects go where: spheres are analytic, quads and boxes join the static world-space
-    // geometry, meshes become instances of their (cached) geometry.
+    // Which objects go where: spheres are analytic, quads and boxes join the flat world-space
+    // geometry, meshes become instances of their (cached) geometry unless they are small enough
+    // to join the flat geometry too.
     std::vector<StaticShapeKey> static_key;
     std::vector<size_t> mesh_objects;
     for (size_t oi = 0; oi < desc.objects.size(); ++oi) {
@@ -48,7 +50,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             g.spheres_.push_back(sh);
             g.sphere_info_.push_back(PrimInfo{mat, -1, static_cast<int32_t>(oi)});
         } else if (o.shape == ShapeKind::Quad || o.shape == ShapeKind::Box) {
-            static_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi)});
+            static_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi), nullptr});
         } else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
             mesh_objects.push_back(oi);
         } else {
@@ -57,8 +59,35 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     }
     if (!g.spheres_.empty()) effects.add(Effect::Spheres);
 
-    if (!static_key.empty()) g.bake_static(static_key, reuse);
-    g.bake_instances(desc, mesh_objects, reuse, loc, diag);
+    // Small meshes first, while the flat geometry stays within its budget (quads and boxes are
+    // a few triangles each and always flat). Ties keep object order, so the choice depends on
+    // the document only.
+    std::vector<size_t> by_size = mesh_objects;
+    auto tris_of = [&](size_t oi) { return desc.meshes[static_cast<size_t>(desc.objects[oi].mesh)].indices.size() / 3; };
+    std::stable_sort(by_size.begin(), by_size.end(), [&](size_t a, size_t b) { return tris_of(a) < tris_of(b); });
+    size_t flat_tris = 0;
+    std::vector<bool> flat(desc.objects.size(), false);
+    for (size_t oi : by_size) {
+        const size_t n = tris_of(oi);
+        if (flat_tris + n > flatten_triangles) break;
+        flat_tris += n;
+        flat[oi] = true;
+    }
+    std::vector<size_t> instanced;
+    for (size_t oi : mesh_objects) {
+        if (!flat[oi]) {
+            instanced.push_back(oi);
+            continue;
+        }
+        const ObjectDesc& o = desc.objects[oi];
+        static_key.push_back({o.shape, o.transform, render_material_index(desc, o.material), static_cast<int32_t>(oi),
+                              desc.meshes.shared(static_cast<size_t>(o.mesh))});
+    }
+    // In object order, whatever the sizes (the flat geometry's triangle order).
+    std::stable_sort(static_key.begin(), static_key.end(),
+                     [](const StaticShapeKey& a, const StaticShapeKey& b) { return a.object < b.object; });
+    if (!static_key.empty()) g.bake_flat(static_key, reuse, loc, diag);
+    g.bake_instances(desc, instanced, reuse, loc, diag);
     for (Instance& in : g.instances_) {
         in.prim_base = g.ntri_;
         g.instance_prim_base_.push_back(g.ntri_);
@@ -69,8 +98,9 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     return g;
 }
 
-// The static geometry: instance 0, reused when every quad and box is as before.
-void SceneGeometry::bake_static(const std::vector<StaticShapeKey>& static_key, const SceneGeometry* reuse) {
+// The flat geometry: instance 0, reused when every quad, box and flat mesh object is as before.
+void SceneGeometry::bake_flat(const std::vector<StaticShapeKey>& static_key, const SceneGeometry* reuse,
+                              const FileLoc& loc, Diagnostics& diag) {
     std::shared_ptr<const MeshGeometry> geom;
     if (reuse && !reuse->instances_.empty() && reuse->instances_[0].geom->source == nullptr &&
         reuse->instances_[0].geom->static_key == static_key) {
@@ -79,8 +109,14 @@ void SceneGeometry::bake_static(const std::vector<StaticShapeKey>& static_key, c
         auto g = std::make_shared<MeshGeometry>();
         const MeshDesc quad = make_quad_mesh();
         const MeshDesc box = make_box_mesh();
-        for (const StaticShapeKey& k : static_key)
-            append_world_mesh(*g, k.shape == ShapeKind::Quad ? quad : box, k.transform, k.material, k.object);
+        for (const StaticShapeKey& k : static_key) {
+            const MeshDesc& m = k.mesh ? *k.mesh : k.shape == ShapeKind::Quad ? quad : box;
+            const size_t skipped = g->skipped;
+            append_world_mesh(*g, m, k.transform, k.material, k.object);
+            if (k.mesh && g->skipped > skipped)
+                diag.warning(loc, "mesh '" + k.mesh->name + "': " + std::to_string(g->skipped - skipped) +
+                                      " triangles with bad indices or non-finite positions skipped");
+        }
         g->static_key = static_key;
         g->build_bvh();
         bvh_build_seconds_ += g->build_seconds;

@@ -38,7 +38,8 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.materials_ = bake_materials(desc, s.textures_.store->size(), loc, diag, s.effects_);
     s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
 
-    s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_);
+    s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
+                                      opt.flatten_triangles);
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
 
     AreaLights area = collect_area_lights(s.geometry_, s.materials_);

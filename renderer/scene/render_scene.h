@@ -44,6 +44,9 @@ struct BakeOptions {
     bool use_bvh = true;  ///< false: brute-force every primitive (to show what the BVH buys)
     bool scalar_traversal = false;  ///< force the scalar path of the wide BVH (tests, benchmarks)
     LightSelection light_selection = LightSelection::Tree;  ///< how NEE chooses a light
+    /// Mesh objects copied into the world-space flat geometry, smallest first, up to this many
+    /// triangles in all (0: every mesh object is an instance; see scene_geometry.h).
+    size_t flatten_triangles = SceneGeometry::kDefaultFlattenTriangles;
 };
 
 class RenderScene {

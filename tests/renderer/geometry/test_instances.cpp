@@ -58,12 +58,14 @@ SceneDesc instanced_scene(test::Rng& rng, int objects) {
     return s;
 }
 
+// Instances unless `flatten` (the flat geometry's triangle budget) is given.
 std::shared_ptr<const RenderScene> bake(const SceneDesc& s, bool use_bvh = true, bool scalar = false,
-                                        const RenderScene* reuse = nullptr) {
+                                        const RenderScene* reuse = nullptr, size_t flatten = 0) {
     Diagnostics diag;
     BakeOptions opt;
     opt.use_bvh = use_bvh;
     opt.scalar_traversal = scalar;
+    opt.flatten_triangles = flatten;
     return RenderScene::bake(s, opt, diag, reuse);
 }
 
@@ -156,8 +158,11 @@ TEST_CASE("Instances: closed meshes stay watertight and never self-intersect und
         ball.mesh = s.add_mesh(make_sphere_mesh(1.0f, 24, 48));  // convex: outward rays escape
         ball.transform = transforms[ti];
         s.add_object(ball);
-        for (bool scalar : {false, true}) {
-            auto sc = bake(s, true, scalar);
+        for (int variant = 0; variant < 3; ++variant) {
+            // SIMD and scalar traversal of the instance, and the mesh copied into world space.
+            const bool scalar = variant == 1;
+            auto sc = bake(s, true, scalar, nullptr, variant == 2 ? SceneGeometry::kDefaultFlattenTriangles : 0);
+            REQUIRE(sc->instances()[0].geom->source == (variant == 2 ? nullptr : s.meshes.shared(0)));
             test::Rng rng(11 + ti);
             int misses = 0, rehits = 0;
             for (int i = 0; i < 5000; ++i) {
@@ -170,7 +175,7 @@ TEST_CASE("Instances: closed meshes stay watertight and never self-intersect und
                 // Leaving outward escapes: nothing else is there.
                 if (sc->intersect(spawn_ray(h->sp, r.d))) ++rehits;
             }
-            INFO("transform " << ti << " scalar " << scalar);
+            INFO("transform " << ti << " variant " << variant);
             CHECK(misses == 0);
             CHECK(rehits == 0);
         }
