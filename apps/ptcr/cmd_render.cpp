@@ -78,8 +78,9 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--tonemap", o.tonemap, "PNG tone mapping: none, reinhard, aces, neutral (default), agx");
     cmd->add_flag("--no-bvh", o.no_bvh, "Brute-force every primitive (to measure what the BVH buys)");
     cmd->add_option("--flatten", o.flatten,
-                    "Copy mesh objects into one world-space BVH, smallest first, up to this many triangles "
-                    "(default 262144; 0: every mesh object is an instance, to measure what flattening buys)")
+                    "Copy small mesh objects (up to 32768 triangles each) into one world-space BVH, smallest first, "
+                    "up to this many triangles in all (default 262144; 0: every mesh object is an instance, to "
+                    "measure what flattening buys)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--denoise", o.denoise, "Denoise (à-trous wavelet guided by albedo, normal, depth); "
                   "the raw image also goes to OUTPUT.raw.exr");

@@ -3,8 +3,10 @@
 //
 // Small mesh objects are copied into one world-space "flat" geometry together with the quads
 // and boxes (instance 0 when present), so that a scene of many small parts (a glTF assembly)
-// is one BVH without overlapping instance boxes and without transforming rays: mesh objects
-// join it smallest first while the flat geometry stays within `flatten_triangles` triangles.
+// is one BVH without overlapping instance boxes and without transforming rays: mesh objects of
+// at most kFlattenObjectTriangles join it smallest first while the flat geometry stays within
+// `flatten_triangles` triangles. (A large object gains nothing from it, its instance box
+// rarely overlaps much, and moving it would rebuild a large BVH.)
 // Every other mesh object is an instance: a transform and a material over the mesh's own
 // geometry (renderer/geometry/mesh_geometry.h: object-space triangles, shading attributes and a
 // wide BVH), shared by all objects that use the mesh. A top-level wide BVH holds the instances
@@ -68,6 +70,8 @@ public:
     /// Default budget of the flat geometry: its rebuild after moving a flat object takes about
     /// 0.1 s on two cores.
     static constexpr size_t kDefaultFlattenTriangles = size_t(1) << 18;
+    /// Mesh objects above this many triangles stay instances.
+    static constexpr size_t kFlattenObjectTriangles = size_t(1) << 15;
 
     /// Light ids per primitive, from the light list built over this geometry (bake only):
     /// `light_of_tri` per instance (empty: no light in it), `sphere_light` per sphere.

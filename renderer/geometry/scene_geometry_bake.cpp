@@ -59,7 +59,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     }
     if (!g.spheres_.empty()) effects.add(Effect::Spheres);
 
-    // Small meshes first, while the flat geometry stays within its budget (quads and boxes are
+    // Small mesh objects first, while the flat geometry stays within its budget (quads and boxes are
     // a few triangles each and always flat). Ties keep object order, so the choice depends on
     // the document only.
     std::vector<size_t> by_size = mesh_objects;
@@ -69,7 +69,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     std::vector<bool> flat(desc.objects.size(), false);
     for (size_t oi : by_size) {
         const size_t n = tris_of(oi);
-        if (flat_tris + n > flatten_triangles) break;
+        if (n > kFlattenObjectTriangles || flat_tris + n > flatten_triangles) break;
         flat_tris += n;
         flat[oi] = true;
     }

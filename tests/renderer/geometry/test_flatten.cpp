@@ -240,3 +240,25 @@ TEST_CASE("Flattening: a mesh with bad indices is reported and its good triangle
     REQUIRE(h);
     CHECK(h->t == Approx(8.0f).margin(0.05f));
 }
+
+TEST_CASE("Flattening: an object above the per-object limit stays an instance", "[flatten]") {
+    SceneDesc s;
+    ObjectDesc big, small;
+    big.mesh = s.add_mesh(make_sphere_mesh(1.0f, 130, 130));
+    small.mesh = s.add_mesh(make_sphere_mesh(1.0f, 8, 16));
+    REQUIRE(tris(s, big.mesh) > SceneGeometry::kFlattenObjectTriangles);
+    big.transform = compose_trs(Vec3d(-3, 0, 0), Vec3d(0), Vec3d(1.0));
+    small.transform = compose_trs(Vec3d(3, 0, 0), Vec3d(0), Vec3d(1.0));
+    s.add_object(big);
+    s.add_object(small);
+    auto sc = bake(s, size_t(1) << 30);
+    REQUIRE(sc->instances().size() == 2);
+    CHECK(sc->instances()[0].geom->source == nullptr);          // the small one, flat
+    CHECK(sc->instances()[1].geom->source == s.meshes.shared(0));  // the big one, an instance
+    auto hb = sc->intersect(Ray{Vec3(-3, 0, -10), Vec3(0, 0, 1)});
+    auto hs = sc->intersect(Ray{Vec3(3, 0, -10), Vec3(0, 0, 1)});
+    REQUIRE(hb);
+    REQUIRE(hs);
+    CHECK(hb->info.object == 0);
+    CHECK(hs->info.object == 1);
+}
