@@ -1,8 +1,10 @@
 // Times the denoiser on a rendered image, as the viewer runs it on every parameter change:
 //   ptcr_denoise_bench [WIDTH HEIGHT [SPP [THREADS]]]     (default 1280 720 4, all cores)
 // Renders builtin:cornell once (the film accumulates the guides as it renders), then denoises
-// the snapshot 10 times and prints the minimum and median milliseconds. Prints figures; never
-// fails on timing.
+// the snapshot 10 times each way and prints the minimum and median milliseconds: as the viewer
+// does on a parameter change or a new snapshot with the same guides (the denoiser keeps its
+// guide planes), with guides that changed (rebuilt), and as `ptcr render --denoise` does (a
+// fresh denoiser). Prints figures; never fails on timing.
 #include <omp.h>
 
 #include <algorithm>
@@ -40,24 +42,33 @@ int main(int argc, char** argv) {
     const FilmSnapshot snap = session.snapshot();
     // As the viewer runs it (one Denoiser and output buffer kept across runs) and as `ptcr
     // render --denoise` does (a fresh one per image: its memory is allocated and page-faulted in).
-    std::vector<double> kept, fresh;
+    std::vector<double> kept, new_guides, fresh;
     Denoiser denoiser;
-    std::vector<float> out;
+    std::vector<float> out, out_g;
     for (int run = 0; run < 10; ++run) {
         auto t0 = clock_type::now();
-        denoiser.run(snap, snap.guide_images(), DenoiseSettings{}, out);
+        DenoiseSettings ds;
+        ds.sigma_color = run % 2 ? 4.0f : 4.001f;  // a parameter change, as from the Display panel
+        denoiser.run(snap, ds, out);
         kept.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+        t0 = clock_type::now();
+        denoiser.run(snap, snap.guide_images(), DenoiseSettings{}, out_g);  // guides rebuilt
+        new_guides.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+        denoiser.run(snap, DenoiseSettings{}, out);
         t0 = clock_type::now();
         std::vector<float> out2 = denoise(snap, DenoiseSettings{});
         fresh.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
-        if (out.size() != snap.rgb.size() || out != out2) return 1;
+        if (out.size() != snap.rgb.size() || out != out2 || out_g != out2) return 1;
     }
     std::sort(kept.begin(), kept.end());
     std::sort(fresh.begin(), fresh.end());
+    std::sort(new_guides.begin(), new_guides.end());
     std::printf("denoise (a-trous, 5 levels, guides from the film) builtin:cornell %dx%d at %d spp, %d threads\n", w, h,
                 spp, threads > 0 ? threads : omp_get_max_threads());
     std::printf("  kept denoiser (viewer)  min %.1f ms  median %.1f ms  max %.1f ms\n", kept.front(), kept[kept.size() / 2],
                 kept.back());
+    std::printf("  kept, new guides        min %.1f ms  median %.1f ms  max %.1f ms\n", new_guides.front(),
+                new_guides[new_guides.size() / 2], new_guides.back());
     std::printf("  fresh denoiser (CLI)    min %.1f ms  median %.1f ms  max %.1f ms\n", fresh.front(),
                 fresh[fresh.size() / 2], fresh.back());
     return 0;

@@ -11,13 +11,23 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
-std::vector<float> denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser) {
+void denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser, std::vector<float>& out) {
     switch (s.mode) {
-    case DenoiseMode::Off: return film.rgb;
-    case DenoiseMode::Median: return median_3x3(film.rgb, film.width, film.height, s.params.strength);
-    case DenoiseMode::ATrous: return denoiser.run(film, s.params);
+    case DenoiseMode::Off: out = film.rgb; return;
+    case DenoiseMode::Median: out = median_3x3(film.rgb, film.width, film.height, s.params.strength); return;
+    case DenoiseMode::ATrous: denoiser.run(film, s.params, out); return;
     }
-    return film.rgb;
+    out = film.rgb;
+}
+
+std::shared_ptr<FilmSnapshot> DenoiseWorker::recycled_output() {
+    // One the display has let go of (only the pool holds it): its arrays keep their capacity,
+    // so filling it touches no fresh memory (page faults cost more than the filter here).
+    for (const auto& p : pool_)
+        if (p.use_count() == 1) return p;
+    pool_.push_back(std::make_shared<FilmSnapshot>());
+    if (pool_.size() > 4) pool_.erase(pool_.begin());  // all in use: let the oldest go
+    return pool_.back();
 }
 
 DenoiseWorker::DenoiseWorker(int worker_nice) : worker_nice_(worker_nice) {
@@ -78,11 +88,11 @@ void DenoiseWorker::loop() {
             const auto t0 = Clock::now();
             // The raw snapshot's figures with the denoised colours; not its guides, which the
             // display does not need (half the snapshot's size).
-            auto out = std::make_shared<FilmSnapshot>();
+            std::shared_ptr<FilmSnapshot> out = recycled_output();
             out->width = in.width, out->height = in.height, out->passes = in.passes, out->sampler = in.sampler;
             out->variance = in.variance, out->counts = in.counts;
             out->min_spp = in.min_spp, out->mean_spp = in.mean_spp;
-            out->rgb = denoise_image(in, job.settings, denoiser_);
+            denoise_image(in, job.settings, denoiser_, out->rgb);
             r.seconds = seconds_since(t0);
             r.spp = in.min_spp;
             r.film = std::move(out);

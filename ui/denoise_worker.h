@@ -1,8 +1,9 @@
 #pragma once
 // Denoising for the viewer, off the UI thread and off the render controller's loop: a worker
-// thread that takes the newest job (a film snapshot and the denoise settings), renders the
-// albedo, normal and depth AOVs that guide the à-trous filter once per scene, camera and
-// resolution (the job's `aov_key`), and publishes the denoised snapshot. GL-free.
+// thread that takes the newest job (a film snapshot and the denoise settings), runs the
+// à-trous filter guided by the snapshot's own guides (its Denoiser keeps the guide planes
+// while the guides are the same) and publishes the denoised snapshot, reusing the memory of
+// ones the display has let go of. GL-free.
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -42,9 +43,9 @@ struct DenoiseResult {
     double seconds = 0.0;        ///< the filter's time
 };
 
-/// The denoised image of `film` with the settings (mode Off: the input).
+/// The denoised image of `film` with the settings (mode Off: the input) into `out`.
 /// `denoiser` keeps the filter's working memory between calls.
-std::vector<float> denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser);
+void denoise_image(const FilmSnapshot& film, const ViewDenoiseSettings& s, Denoiser& denoiser, std::vector<float>& out);
 
 class DenoiseWorker {
 public:
@@ -65,6 +66,7 @@ public:
 
 private:
     void loop();
+    std::shared_ptr<FilmSnapshot> recycled_output();  ///< worker thread only
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;
@@ -74,6 +76,7 @@ private:
     bool quit_ = false;
     int worker_nice_ = 0;
     Denoiser denoiser_;  ///< worker thread only
+    std::vector<std::shared_ptr<FilmSnapshot>> pool_;  ///< published outputs, reused (worker thread only)
     std::thread thread_;
 };
 

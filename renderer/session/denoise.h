@@ -35,12 +35,19 @@ public:
     ~Denoiser();
     Denoiser(Denoiser&&) noexcept;
     Denoiser& operator=(Denoiser&&) noexcept;
+    /// Guided by the snapshot's own guides. The guide planes made from them are kept while the
+    /// same guide images come back (FilmSnapshot::guides is shared): re-running with other
+    /// settings or on a newer snapshot with the same guides skips that work.
     std::vector<float> run(const FilmSnapshot& snap, const DenoiseSettings& s);
-    std::vector<float> run(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s);
     /// Into `out` (resized): a caller that keeps `out` as well allocates nothing per run.
+    void run(const FilmSnapshot& snap, const DenoiseSettings& s, std::vector<float>& out);
+    /// With other guides (same size; rebuilt on every run).
+    std::vector<float> run(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s);
     void run(const FilmSnapshot& snap, const AovImages& guides, const DenoiseSettings& s, std::vector<float>& out);
 
 private:
+    void run_impl(const FilmSnapshot& snap, const AovImages& guides, const std::shared_ptr<const AovImages>& held,
+                  const DenoiseSettings& s, std::vector<float>& out);
     struct Workspace;
     std::unique_ptr<Workspace> ws_;
 };

@@ -172,3 +172,29 @@ TEST_CASE("A session refreshes the guides as the samples double and on its last 
     const FilmSnapshot copy = *last;
     CHECK(copy.guides.get() == last->guides.get());
 }
+
+TEST_CASE("A kept denoiser reuses its guide planes only for the same guides and settings", "[denoise]") {
+    // Two renders with different guides (other seeds: other sample positions on the edges),
+    // and settings that change what the guide planes hold: each run of one kept Denoiser must
+    // equal a fresh denoiser's output, whatever ran before it.
+    const Rendered a = render_cornell(4, 1), b = render_cornell(4, 2);
+    REQUIRE(a.snap.guides);
+    REQUIRE(b.snap.guides);
+    REQUIRE(a.snap.guides->normal != b.snap.guides->normal);
+    DenoiseSettings plain, deep, flat, noisy;
+    deep.sigma_depth = 4.0f;
+    flat.demodulate = false;
+    noisy.sigma_color = 1.0f;  // not in the guide planes: reused
+    Denoiser kept;
+    std::vector<float> out;
+    const std::pair<const Rendered*, DenoiseSettings> runs[] = {
+        {&a, plain}, {&a, noisy}, {&b, plain}, {&b, deep}, {&a, deep}, {&a, flat}, {&a, plain}, {&b, flat}};
+    for (const auto& [r, s] : runs) {
+        kept.run(r->snap, s, out);
+        const std::vector<float> fresh = denoise(r->snap, s);
+        REQUIRE(out == fresh);
+    }
+    // And the runs differ where the inputs do (the check above is not comparing constants).
+    CHECK(denoise(a.snap, plain) != denoise(b.snap, plain));
+    CHECK(denoise(a.snap, plain) != denoise(a.snap, deep));
+}
