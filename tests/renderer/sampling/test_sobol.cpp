@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -159,4 +160,35 @@ TEST_CASE("Sampler wrapper dispatches to the chosen kind", "[sampling][sobol]") 
     REQUIRE(a.get2d() == so.get2d());
     REQUIRE(b.get2d() == in.get2d());
     REQUIRE(a.dimension() == 7);
+}
+
+TEST_CASE("Sobol sampler: the fast path equals the scramble-shuffle-scramble definition", "[sampling][sobol]") {
+    // get1d/get2d leave out bit reversals that cancel and look dimension 1 up by bytes; the
+    // values must be exactly owen_scramble(sobol_dimK(owen_scramble(index, h)), h') with the
+    // per-dimension hashes of the class's documentation.
+    std::mt19937_64 rng(7);
+    for (int t = 0; t < 20000; ++t) {
+        const uint32_t i = static_cast<uint32_t>(rng());
+        REQUIRE(sobol_dim1_reversed(i) == reverse_bits(sobol_dim1(i)));
+    }
+    auto to_float = [](uint32_t x) { return static_cast<float>(x >> 8) * 0x1p-24f; };
+    for (int t = 0; t < 2000; ++t) {
+        const uint64_t seed = rng(), pixel = rng() % 100000, sample = rng() % (t < 1000 ? 64 : 1u << 31);
+        const uint32_t dim = static_cast<uint32_t>(rng() % 40);
+        SobolSampler s(seed);
+        s.start(pixel, sample, dim);
+        const uint64_t key = mix64(seed ^ mix64(pixel + 0x632be59bd9b4e019ULL));
+        // A 1D value at `dim`, then a 2D pair at dim + 1.
+        uint64_t h = mix64(key + 0x9e3779b97f4a7c15ULL * (uint64_t(dim) + 1));
+        uint32_t ix = owen_scramble(static_cast<uint32_t>(sample), static_cast<uint32_t>(h));
+        const float want1 = to_float(owen_scramble(sobol_dim0(ix), static_cast<uint32_t>(h >> 32)));
+        h = mix64(key + 0x9e3779b97f4a7c15ULL * (uint64_t(dim + 1) + 1));
+        ix = owen_scramble(static_cast<uint32_t>(sample), static_cast<uint32_t>(h));
+        const Vec2 want2{to_float(owen_scramble(sobol_dim0(ix), static_cast<uint32_t>(h >> 32))),
+                         to_float(owen_scramble(sobol_dim1(ix), static_cast<uint32_t>(mix64(h))))};
+        REQUIRE(s.get1d() == want1);
+        const Vec2 got = s.get2d();
+        REQUIRE(got.x == want2.x);
+        REQUIRE(got.y == want2.y);
+    }
 }
