@@ -65,6 +65,30 @@ double LightBounds::importance(const Vec3& p) const {
     return std::isfinite(imp) ? imp : 0.0;
 }
 
+// The same bound as LightBounds::importance in float, from precomputed terms. Its zero test
+// keeps a margin of 1e-5 in the cosine, so float rounding never rules out a light the exact
+// bound would keep (the bound only has to be conservative).
+float LightTree::Bound::importance(const Vec3& p) const {
+    if (!(phi > 0.0f)) return 0.0f;
+    const Vec3 d = p - c;
+    const float dist2 = glm::dot(d, d);
+    const float d2 = std::max(std::max(dist2, r2), 1e-30f);
+    float cos_w = dist2 > 0.0f ? glm::dot(w, d) / std::sqrt(dist2) : 1.0f;
+    if (two_sided) cos_w = std::fabs(cos_w);
+    cos_w = std::clamp(cos_w, -1.0f, 1.0f);
+    const float sin_w = std::sqrt(std::max(0.0f, 1.0f - cos_w * cos_w));
+    const float cos_b = dist2 <= r2 ? -1.0f : std::sqrt(std::max(0.0f, 1.0f - r2 / dist2));
+    const float sin_b = std::sqrt(std::max(0.0f, 1.0f - cos_b * cos_b));
+    // cos and sin of max(0, theta_w - theta_o), then cos of max(0, that - theta_b).
+    const bool inside_o = cos_w > cos_o;
+    const float cos_x = inside_o ? 1.0f : cos_w * cos_o + sin_w * sin_o;
+    const float sin_x = inside_o ? 0.0f : sin_w * cos_o - cos_w * sin_o;
+    const float cos_p = cos_x > cos_b ? 1.0f : cos_x * cos_b + sin_x * sin_b;
+    if (cos_p <= cos_e - 1e-5f) return 0.0f;
+    const float imp = phi * std::max(cos_p, 0.0f) / d2;
+    return std::isfinite(imp) ? imp : 0.0f;
+}
+
 LightBounds merge(const LightBounds& a, const LightBounds& b) {
     if (!(a.phi > 0.0f)) return b;
     if (!(b.phi > 0.0f)) return a;
@@ -115,6 +139,19 @@ void LightTree::build(const std::vector<LightBounds>& lights) {
     nodes_.reserve(2 * ids.size());
     nodes_.push_back(Node{});
     build_rec(0, ids, 0, ids.size(), 0, lights);
+    for (Node& n : nodes_) {
+        const LightBounds& b = n.b;
+        Bound& q = n.q;
+        q.phi = b.box.empty() ? 0.0f : b.phi;
+        q.c = b.box.center();
+        const float r = 0.5f * glm::length(b.box.extent());
+        q.r2 = r * r;
+        q.w = b.w;
+        q.cos_o = b.cos_o;
+        q.sin_o = std::sqrt(std::max(0.0f, 1.0f - b.cos_o * b.cos_o));
+        q.cos_e = b.cos_e;
+        q.two_sided = b.two_sided;
+    }
 }
 
 void LightTree::build_rec(int32_t node, std::vector<uint32_t>& ids, size_t begin, size_t end, int depth,
@@ -196,14 +233,16 @@ void LightTree::build_rec(int32_t node, std::vector<uint32_t>& ids, size_t begin
     nodes_[size_t(node)].b = merge(nodes_[size_t(c)].b, nodes_[size_t(c + 1)].b);
 }
 
+// The root's own bound is not tested: with two or more lights the children's bounds decide
+// (both zero: nothing), with one the leaf's does.
 std::optional<LightChoice> LightTree::sample(float u, const Vec3& p) const {
-    if (nodes_.empty() || !(nodes_[0].b.importance(p) > 0.0)) return std::nullopt;
+    if (nodes_.empty() || (nodes_[0].child < 0 && !(nodes_[0].q.importance(p) > 0.0f))) return std::nullopt;
     double uu = double(u);
     double pmf = 1.0;
     size_t n = 0;
     while (nodes_[n].child >= 0) {
         const auto c = size_t(nodes_[n].child);
-        const double i0 = nodes_[c].b.importance(p), i1 = nodes_[c + 1].b.importance(p);
+        const double i0 = nodes_[c].q.importance(p), i1 = nodes_[c + 1].q.importance(p);
         if (!(i0 + i1 > 0.0)) return std::nullopt;
         const double p0 = i0 / (i0 + i1);
         if (uu < p0) {
@@ -222,12 +261,12 @@ std::optional<LightChoice> LightTree::sample(float u, const Vec3& p) const {
 
 float LightTree::pmf(uint32_t light, const Vec3& p) const {
     if (light >= leaf_of_.size() || leaf_of_[light] < 0) return 0.0f;
-    if (!(nodes_[0].b.importance(p) > 0.0)) return 0.0f;
+    if (nodes_[0].child < 0 && !(nodes_[0].q.importance(p) > 0.0f)) return 0.0f;
     double pmf = 1.0;
     auto n = size_t(leaf_of_[light]);
     while (nodes_[n].parent >= 0) {
         const auto c = size_t(nodes_[size_t(nodes_[n].parent)].child);
-        const double i0 = nodes_[c].b.importance(p), i1 = nodes_[c + 1].b.importance(p);
+        const double i0 = nodes_[c].q.importance(p), i1 = nodes_[c + 1].q.importance(p);
         if (!(i0 + i1 > 0.0)) return 0.0f;
         const double p0 = i0 / (i0 + i1);
         pmf *= n == c ? p0 : 1.0 - p0;

@@ -50,8 +50,21 @@ public:
     float pmf(uint32_t light, const Vec3& p) const;
 
 private:
+    /// A node's bounds in the form traversal reads: bounding-sphere centre and radius squared,
+    /// the cone's sine precomputed, float throughout (a pmf needs no more, and sample() and
+    /// pmf() evaluate the same function).
+    struct Bound {
+        Vec3 c{0.0f};
+        float r2 = 0.0f;
+        Vec3 w{0.0f, 0.0f, 1.0f};
+        float phi = 0.0f;
+        float cos_o = 1.0f, sin_o = 0.0f, cos_e = 0.0f;
+        bool two_sided = false;
+        float importance(const Vec3& p) const;
+    };
     struct Node {
         LightBounds b;
+        Bound q;              ///< b for traversal
         int32_t child = -1;   ///< first child (second = child + 1), -1 for a leaf
         int32_t parent = -1;
         uint32_t light = 0;   ///< leaf: the light
