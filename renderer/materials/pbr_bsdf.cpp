@@ -26,14 +26,20 @@ PbrBsdf::PbrBsdf(const PbrParams& p)
     spec_f90_ = Vec3(p.specular);
     spec_.f0 = spec_f0_;
     spec_.f90 = spec_f90_;
-    spec_avg_ = t.ggx_avg_albedo(r, spec_f0_, spec_f90_);
-    e1_avg_ = t.ggx_avg_a(r) + t.ggx_avg_b(r);
-    // Kulla-Conty: Fresnel average of Schlick (f0 + (1 - f0) / 21) and the compensation colour.
-    Vec3 f_avg = p.base_color + (p.edge_tint - p.base_color) / 21.0f;
-    metal_fms_ = f_avg * f_avg * e1_avg_ / (Vec3(1.0f) - f_avg * (1.0f - e1_avg_));
     metal_w_ = p.metallic;
     dielectric_w_ = (1.0f - p.metallic) * (1.0f - p.transmission);
     trans_w_ = (1.0f - p.metallic) * p.transmission;
+    // Only the lobes the material has pay for their tables (a dielectric never reads the
+    // metal's compensation, a metal never the specular layer's average).
+    spec_avg_ = dielectric_w_ > 0.0f ? t.ggx_avg_albedo(r, spec_f0_, spec_f90_) : Vec3(0.0f);
+    if (metal_w_ > 0.0f) {
+        e1_avg_ = t.ggx_avg_a(r) + t.ggx_avg_b(r);
+        // Kulla-Conty: Fresnel average of Schlick (f0 + (1 - f0) / 21) and the compensation colour.
+        Vec3 f_avg = p.base_color + (p.edge_tint - p.base_color) / 21.0f;
+        metal_fms_ = f_avg * f_avg * e1_avg_ / (Vec3(1.0f) - f_avg * (1.0f - e1_avg_));
+    } else {
+        metal_fms_ = Vec3(0.0f);
+    }
     const bool smooth = metal_.dist.effectively_smooth();
     all_specular_ = smooth && p.sheen_color == Vec3(0.0f) &&
                     (p.clearcoat == 0.0f || coat_.dist.effectively_smooth()) &&
@@ -85,14 +91,19 @@ void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
         s_cc = 1.0f - e_cc;
     }
     const float sb = std::max(0.0f, s_sh) * std::max(0.0f, s_cc);
-    const float e1 = t.ggx_a(mu, r) + t.ggx_b(mu, r);
-    const Vec3 es = t.ggx_albedo(mu, r, spec_f0_, spec_f90_);
     pr[kSheen] = e_sh;
     pr[kCoat] = std::max(0.0f, s_sh) * e_cc;
-    pr[kMetal] = sb * metal_w_ * lum(t.ggx_albedo(mu, r, p_.base_color, p_.edge_tint));
-    pr[kMetalMs] = metal_.dist.effectively_smooth() ? 0.0f : sb * metal_w_ * lum(metal_fms_) * std::max(0.0f, 1.0f - e1);
-    pr[kSpec] = sb * dielectric_w_ * lum(es);
-    pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));
+    pr[kMetal] = pr[kMetalMs] = pr[kSpec] = pr[kDiffuse] = 0.0f;
+    if (metal_w_ > 0.0f) {
+        pr[kMetal] = sb * metal_w_ * lum(t.ggx_albedo(mu, r, p_.base_color, p_.edge_tint));
+        if (!metal_.dist.effectively_smooth())
+            pr[kMetalMs] = sb * metal_w_ * lum(metal_fms_) * std::max(0.0f, 1.0f - (t.ggx_a(mu, r) + t.ggx_b(mu, r)));
+    }
+    if (dielectric_w_ > 0.0f) {
+        const Vec3 es = t.ggx_albedo(mu, r, spec_f0_, spec_f90_);
+        pr[kSpec] = sb * dielectric_w_ * lum(es);
+        pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));
+    }
     pr[kTrans] = sb * trans_w_;
     float total = 0.0f;
     for (int i = 0; i < kNumLobes; ++i) total += pr[i];
