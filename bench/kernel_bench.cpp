@@ -1,7 +1,10 @@
 // Specialized against all-effects kernels: renders each built-in scene (or the scenes given)
 // with the integrator specialized for the effects the scene calls for and with the kernel that
 // handles every effect, checks that the two images agree statistically, and prints the speed
-// ratio. Prints figures; never fails on timing.
+// ratio. Then the cost of absent lobes: the same render with materials that have no sheen,
+// clear coat or transmission shaded by the base-lobes BSDF and by the full model (the images
+// must be identical; the ratio is what the absent lobes would cost without the
+// specialization). Prints figures; never fails on timing.
 //   ptcr_kernel_bench [--spp N] [--size W] [SCENE...]
 #include <algorithm>
 #include <chrono>
@@ -26,12 +29,12 @@ struct Run {
 };
 
 Run render(const std::shared_ptr<const RenderScene>& scene, const CameraDesc& cd, int size, uint64_t spp,
-           bool all_effects) {
+           bool all_effects, uint64_t seed = 0) {
     RenderSettings rs;
     rs.width = size;
     rs.height = size;
     rs.spp = spp;
-    rs.seed = all_effects ? 2 : 1;  // independent estimates
+    rs.seed = seed ? seed : all_effects ? 2 : 1;  // independent estimates unless given
     rs.integrator.all_effects_kernel = all_effects;
     Camera cam(cd, size, size);
     RenderSession s(scene, cam, rs);
@@ -97,6 +100,27 @@ int main(int argc, char** argv) {
         if (eff.size() > 40) eff = eff.substr(0, 37) + "...";
         std::printf("%-24s %-40s %9.3f %9.3f %6.2fx %6.2f\n", spec.c_str(), eff.c_str(), a.seconds, b.seconds,
                     b.seconds / a.seconds, mean_z2(a.snap, b.snap));
+    }
+    std::printf("\nabsent lobes: base-lobes BSDF against the full model for materials without sheen, clear coat "
+                "and transmission (same seed: the images must be identical)\n");
+    std::printf("%-24s %9s %9s %12s %s\n", "scene", "base s", "full s", "lobe cost", "image");
+    for (const std::string& spec : specs) {
+        LoadResult lr = load_scene(spec);
+        if (!lr.scene || lr.scene->cameras.empty()) continue;
+        Diagnostics d;
+        BakeOptions full_opt;
+        full_opt.specialize_lobes = false;
+        auto base = RenderScene::bake(*lr.scene, {}, d);
+        auto full = RenderScene::bake(*lr.scene, full_opt, d);
+        const CameraDesc& cam = lr.scene->cameras[0];
+        Run a = render(base, cam, size, spp, false, 1);
+        Run b = render(full, cam, size, spp, false, 1);
+        for (int rep = 0; rep < 2; ++rep) {
+            a.seconds = std::min(a.seconds, render(base, cam, size, spp, false, 1).seconds);
+            b.seconds = std::min(b.seconds, render(full, cam, size, spp, false, 1).seconds);
+        }
+        std::printf("%-24s %9.3f %9.3f %+11.1f%% %s\n", spec.c_str(), a.seconds, b.seconds,
+                    100.0 * (b.seconds / a.seconds - 1.0), a.snap.rgb == b.snap.rgb ? "identical" : "DIFFERENT");
     }
     return 0;
 }

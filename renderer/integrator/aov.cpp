@@ -46,6 +46,7 @@ float edge_distance(const TriangleVerts& t, const Vec3& p) {
 Vec3 bsdf_albedo(const MaterialPoint& mp) {
     if (mp.unlit) return Vec3(0.0f);
     if (const auto* d = std::get_if<DiffuseBsdf>(&mp.bsdf)) return d->albedo;
+    if (const auto* b = std::get_if<PbrBaseBsdf>(&mp.bsdf)) return b->albedo();
     return std::get<PbrBsdf>(mp.bsdf).albedo();
 }
 

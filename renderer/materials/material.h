@@ -58,7 +58,9 @@ struct DiffuseBsdf {
     bool is_specular() const { return false; }
 };
 
-using BsdfVariant = std::variant<DiffuseBsdf, PbrBsdf>;
+/// The closed set of BSDFs, from the cheapest: plain diffuse, the glTF model's base lobes only
+/// (no sheen, clear coat or transmission), the full model.
+using BsdfVariant = std::variant<DiffuseBsdf, PbrBaseBsdf, PbrBsdf>;
 
 /// A BSDF at a surface point: the lobes plus the shading frame. For opaque and thin materials
 /// the frame is flipped to the side of wo (two-sided shading); volumetric materials keep the

@@ -140,7 +140,8 @@ MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
     p.sheen_color = glm::clamp(d.sheen_color * Vec3(tex(d.sheen_color_texture, true)), Vec3(0.0f), Vec3(1.0f));
     p.sheen_roughness = glm::clamp(d.sheen_roughness * tex(d.sheen_roughness_texture, false).w, 0.0f, 1.0f);
     mp.two_sided = !(p.transmission > 0.0f && !p.thin_walled);
-    mp.bsdf = PbrBsdf(p);
+    if (specialize_lobes_ && base_lobes_only(p)) mp.bsdf = PbrBaseBsdf(p);
+    else mp.bsdf = PbrBsdf(p);
     return mp;
 }
 

@@ -10,16 +10,27 @@ namespace ptcr {
 namespace {
 float lum(const Vec3& c) { return std::max(0.0f, luminance(c)); }
 float max3(const Vec3& c) { return std::max(c.x, std::max(c.y, c.z)); }
+// The base-only BSDF has no sheen, clear coat or transmission, whatever it is given.
+PbrParams without_layers(PbrParams p, bool layers) {
+    if (!layers) {
+        p.sheen_color = Vec3(0.0f);
+        p.clearcoat = 0.0f;
+        p.transmission = 0.0f;
+    }
+    return p;
+}
 }  // namespace
 
-PbrBsdf::PbrBsdf(const PbrParams& p)
-    : p_(p),
-      metal_{GgxDistribution(p.roughness * p.roughness), p.base_color, p.edge_tint},
-      spec_{GgxDistribution(p.roughness * p.roughness), Vec3(0.0f), Vec3(0.0f)},
-      coat_{GgxDistribution(p.clearcoat_roughness * p.clearcoat_roughness), Vec3(0.04f), Vec3(1.0f)},
-      glass_{GgxDistribution(p.roughness * p.roughness), p.ior, glm::sqrt(p.base_color)},
-      thin_{GgxDistribution(p.roughness * p.roughness), p.ior, p.base_color},
-      sheen_{p.sheen_color, p.sheen_roughness} {
+template <bool kLayers>
+PbrBsdfT<kLayers>::PbrBsdfT(const PbrParams& params)
+    : p_(without_layers(params, kLayers)),
+      metal_{GgxDistribution(p_.roughness * p_.roughness), p_.base_color, p_.edge_tint},
+      spec_{GgxDistribution(p_.roughness * p_.roughness), Vec3(0.0f), Vec3(0.0f)},
+      coat_{GgxDistribution(p_.clearcoat_roughness * p_.clearcoat_roughness), Vec3(0.04f), Vec3(1.0f)},
+      glass_{GgxDistribution(p_.roughness * p_.roughness), p_.ior, glm::sqrt(p_.base_color)},
+      thin_{GgxDistribution(p_.roughness * p_.roughness), p_.ior, p_.base_color},
+      sheen_{p_.sheen_color, p_.sheen_roughness} {
+    const PbrParams& p = p_;
     const BsdfTables& t = bsdf_tables();
     const float r = p.roughness;
     spec_f0_ = glm::min(Vec3(f0_from_ior(p.ior)) * p.specular_color, Vec3(1.0f)) * p.specular;
@@ -48,18 +59,23 @@ PbrBsdf::PbrBsdf(const PbrParams& p)
     if (dielectric_w_ > 0.0f && max3(p.base_color) > 0.0f) all_specular_ = false;
 }
 
-float PbrBsdf::sheen_scale(float mu) const {
+template <bool kLayers>
+float PbrBsdfT<kLayers>::sheen_scale(float mu) const {
+    if constexpr (!kLayers) return 1.0f;
     if (p_.sheen_color == Vec3(0.0f)) return 1.0f;
     return std::max(0.0f, 1.0f - max3(p_.sheen_color) * bsdf_tables().sheen_albedo(mu, p_.sheen_roughness));
 }
 
-float PbrBsdf::coat_scale(float mu) const {
+template <bool kLayers>
+float PbrBsdfT<kLayers>::coat_scale(float mu) const {
+    if constexpr (!kLayers) return 1.0f;
     if (!(p_.clearcoat > 0.0f)) return 1.0f;
     const BsdfTables& t = bsdf_tables();
     return std::max(0.0f, 1.0f - p_.clearcoat * lum(t.ggx_albedo(mu, p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f))));
 }
 
-Vec3 PbrBsdf::diffuse_scale(float mu_o, float mu_i) const {
+template <bool kLayers>
+Vec3 PbrBsdfT<kLayers>::diffuse_scale(float mu_o, float mu_i) const {
     const BsdfTables& t = bsdf_tables();
     Vec3 eo = t.ggx_albedo(mu_o, p_.roughness, spec_f0_, spec_f90_);
     Vec3 ei = t.ggx_albedo(mu_i, p_.roughness, spec_f0_, spec_f90_);
@@ -67,7 +83,8 @@ Vec3 PbrBsdf::diffuse_scale(float mu_o, float mu_i) const {
     return glm::clamp((Vec3(1.0f) - eo) * (Vec3(1.0f) - ei) / denom, Vec3(0.0f), Vec3(4.0f));
 }
 
-Vec3 PbrBsdf::metal_ms(float mu_o, float mu_i) const {
+template <bool kLayers>
+Vec3 PbrBsdfT<kLayers>::metal_ms(float mu_o, float mu_i) const {
     const BsdfTables& t = bsdf_tables();
     if (e1_avg_ >= 0.9999f) return Vec3(0.0f);
     float eo = t.ggx_a(mu_o, p_.roughness) + t.ggx_b(mu_o, p_.roughness);
@@ -76,17 +93,18 @@ Vec3 PbrBsdf::metal_ms(float mu_o, float mu_i) const {
     return metal_fms_ * k;
 }
 
-void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
+template <bool kLayers>
+void PbrBsdfT<kLayers>::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
     const BsdfTables& t = bsdf_tables();
     const float mu = std::fabs(wo.z);
     const float r = p_.roughness;
     float s_sh = 1.0f, e_sh = 0.0f;
-    if (p_.sheen_color != Vec3(0.0f)) {
+    if (kLayers && p_.sheen_color != Vec3(0.0f)) {
         e_sh = lum(p_.sheen_color) * t.sheen_albedo(mu, p_.sheen_roughness);
         s_sh = 1.0f - max3(p_.sheen_color) * t.sheen_albedo(mu, p_.sheen_roughness);
     }
     float e_cc = 0.0f, s_cc = 1.0f;
-    if (p_.clearcoat > 0.0f) {
+    if (kLayers && p_.clearcoat > 0.0f) {
         e_cc = p_.clearcoat * lum(t.ggx_albedo(mu, p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f)));
         s_cc = 1.0f - e_cc;
     }
@@ -104,7 +122,7 @@ void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
         pr[kSpec] = sb * dielectric_w_ * lum(es);
         pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));
     }
-    pr[kTrans] = sb * trans_w_;
+    pr[kTrans] = kLayers ? sb * trans_w_ : 0.0f;
     float total = 0.0f;
     for (int i = 0; i < kNumLobes; ++i) total += pr[i];
     if (!(total > 0.0f)) {
@@ -114,7 +132,8 @@ void PbrBsdf::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
     for (int i = 0; i < kNumLobes; ++i) pr[i] /= total;
 }
 
-Vec3 PbrBsdf::eval(const Vec3& wo, const Vec3& wi) const {
+template <bool kLayers>
+Vec3 PbrBsdfT<kLayers>::eval(const Vec3& wo, const Vec3& wi) const {
     const float mo = std::fabs(wo.z), mi = std::fabs(wi.z);
     const bool refl = wo.z * wi.z > 0;
     Vec3 base(0.0f);
@@ -123,9 +142,9 @@ Vec3 PbrBsdf::eval(const Vec3& wo, const Vec3& wi) const {
         if (dielectric_w_ > 0)
             base += dielectric_w_ * (spec_.eval(wo, wi) + p_.base_color * kInvPi * diffuse_scale(mo, mi));
     }
-    if (trans_w_ > 0) base += trans_w_ * (p_.thin_walled ? thin_.eval(wo, wi) : glass_.eval(wo, wi));
+    if (kLayers && trans_w_ > 0) base += trans_w_ * (p_.thin_walled ? thin_.eval(wo, wi) : glass_.eval(wo, wi));
     Vec3 f = base;
-    if (p_.clearcoat > 0.0f || p_.sheen_color != Vec3(0.0f)) {
+    if (kLayers && (p_.clearcoat > 0.0f || p_.sheen_color != Vec3(0.0f))) {
         f *= layer_scale(mo) * layer_scale(mi);
         if (refl && p_.clearcoat > 0.0f) f += sheen_scale(mo) * sheen_scale(mi) * p_.clearcoat * coat_.eval(wo, wi);
         if (refl && p_.sheen_color != Vec3(0.0f)) f += sheen_.eval(wo, wi);
@@ -133,21 +152,23 @@ Vec3 PbrBsdf::eval(const Vec3& wo, const Vec3& wi) const {
     return f;
 }
 
-float PbrBsdf::pdf(const Vec3& wo, const Vec3& wi) const {
+template <bool kLayers>
+float PbrBsdfT<kLayers>::pdf(const Vec3& wo, const Vec3& wi) const {
     float pr[kNumLobes];
     lobe_probs(wo, pr);
     float p = 0.0f;
-    if (pr[kSheen] > 0) p += pr[kSheen] * SheenLobe::pdf(wo, wi);
-    if (pr[kCoat] > 0) p += pr[kCoat] * coat_.pdf(wo, wi);
+    if (kLayers && pr[kSheen] > 0) p += pr[kSheen] * SheenLobe::pdf(wo, wi);
+    if (kLayers && pr[kCoat] > 0) p += pr[kCoat] * coat_.pdf(wo, wi);
     if (pr[kMetal] > 0) p += pr[kMetal] * metal_.pdf(wo, wi);
     if (pr[kMetalMs] > 0) p += pr[kMetalMs] * DiffuseLobe::pdf(wo, wi);
     if (pr[kSpec] > 0) p += pr[kSpec] * spec_.pdf(wo, wi);
     if (pr[kDiffuse] > 0) p += pr[kDiffuse] * DiffuseLobe::pdf(wo, wi);
-    if (pr[kTrans] > 0) p += pr[kTrans] * (p_.thin_walled ? thin_.pdf(wo, wi) : glass_.pdf(wo, wi));
+    if (kLayers && pr[kTrans] > 0) p += pr[kTrans] * (p_.thin_walled ? thin_.pdf(wo, wi) : glass_.pdf(wo, wi));
     return p;
 }
 
-std::optional<BsdfSample> PbrBsdf::sample(const Vec3& wo, Vec2 u, float uc) const {
+template <bool kLayers>
+std::optional<BsdfSample> PbrBsdfT<kLayers>::sample(const Vec3& wo, Vec2 u, float uc) const {
     if (wo.z == 0.0f) return std::nullopt;
     float pr[kNumLobes];
     lobe_probs(wo, pr);
@@ -196,5 +217,8 @@ std::optional<BsdfSample> PbrBsdf::sample(const Vec3& wo, Vec2 u, float uc) cons
     if (!(s->pdf > 0.0f)) return std::nullopt;
     return s;
 }
+
+template class PbrBsdfT<true>;
+template class PbrBsdfT<false>;
 
 }  // namespace ptcr

@@ -40,9 +40,13 @@ struct PbrParams {
     float sheen_roughness = 0.0f;
 };
 
-class PbrBsdf {
+/// kLayers = false: the base lobes only (metal, specular layer, diffuse). Materials without
+/// sheen, clear coat and transmission use it, so they pay nothing for those lobes (their
+/// parameters, if given, are ignored); PbrBsdf is the full model.
+template <bool kLayers>
+class PbrBsdfT {
 public:
-    explicit PbrBsdf(const PbrParams& p);
+    explicit PbrBsdfT(const PbrParams& p);
 
     Vec3 eval(const Vec3& wo, const Vec3& wi) const;
     float pdf(const Vec3& wo, const Vec3& wi) const;
@@ -73,5 +77,15 @@ private:
     float metal_w_, dielectric_w_, trans_w_;
     bool all_specular_ = false;
 };
+
+using PbrBsdf = PbrBsdfT<true>;
+using PbrBaseBsdf = PbrBsdfT<false>;
+/// True when `p` has no sheen, clear coat or transmission: PbrBaseBsdf(p) is then PbrBsdf(p).
+inline bool base_lobes_only(const PbrParams& p) {
+    return p.sheen_color == Vec3(0.0f) && !(p.clearcoat > 0.0f) && !(p.transmission > 0.0f);
+}
+
+extern template class PbrBsdfT<true>;
+extern template class PbrBsdfT<false>;
 
 }  // namespace ptcr

@@ -41,6 +41,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
                                       opt.flatten_triangles);
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
+    s.specialize_lobes_ = opt.specialize_lobes;
 
     AreaLights area = collect_area_lights(s.geometry_, s.materials_);
     s.geometry_.assign_lights(std::move(area.light_of_tri), std::move(area.sphere_light));

@@ -47,6 +47,9 @@ struct BakeOptions {
     /// Mesh objects copied into the world-space flat geometry, smallest first, up to this many
     /// triangles in all (0: every mesh object is an instance; see scene_geometry.h).
     size_t flatten_triangles = SceneGeometry::kDefaultFlattenTriangles;
+    /// Materials without sheen, clear coat and transmission shade with the base-lobes BSDF
+    /// (false: every PBR material runs the full model, to measure what that costs).
+    bool specialize_lobes = true;
 };
 
 class RenderScene {
@@ -129,6 +132,7 @@ private:
     SceneLighting lighting_;
     EffectSet effects_;
     double bake_seconds_ = 0.0;
+    bool specialize_lobes_ = true;  ///< BakeOptions::specialize_lobes
 };
 
 }  // namespace ptcr

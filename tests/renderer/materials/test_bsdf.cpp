@@ -362,3 +362,57 @@ TEST_CASE("Albedo tables are consistent with the lobes they describe", "[bsdf]")
     }
     CHECK(t.ggx_a(0.37f, 0.55f) + t.ggx_b(0.37f, 0.55f) == Approx(sum / N).epsilon(0.01));
 }
+
+TEST_CASE("The base-lobes BSDF is the full model for materials without sheen, clear coat or transmission",
+          "[bsdf][specialize]") {
+    // PbrBaseBsdf leaves the layer and transmission code out; for the materials it is chosen
+    // for (base_lobes_only), every value must be the full model's, bit for bit, so the
+    // specialization changes speed and nothing else.
+    test::Rng rng(77);
+    int cases = 0;
+    for (int k = 0; k < 300; ++k) {
+        PbrParams p;
+        p.base_color = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
+        p.metallic = k % 4 == 0 ? 0.0f : k % 4 == 1 ? 1.0f : rng.uniform();
+        p.roughness = k % 7 == 0 ? 0.0f : rng.uniform();
+        p.specular = rng.uniform();
+        p.specular_color = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
+        p.ior = 1.0f + 1.5f * rng.uniform();
+        p.edge_tint = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
+        REQUIRE(base_lobes_only(p));
+        const PbrBsdf full(p);
+        const PbrBaseBsdf base(p);
+        REQUIRE(full.is_specular() == base.is_specular());
+        REQUIRE(!base.has_transmission());
+        for (int d = 0; d < 50; ++d) {
+            const Vec3 wo = rng.unit_vector(), wi = rng.unit_vector();
+            if (wo.z <= 0.0f) continue;
+            ++cases;
+            const Vec3 fa = full.eval(wo, wi), fb = base.eval(wo, wi);
+            REQUIRE(fa.x == fb.x);
+            REQUIRE(fa.y == fb.y);
+            REQUIRE(fa.z == fb.z);
+            REQUIRE(full.pdf(wo, wi) == base.pdf(wo, wi));
+            const Vec2 u(rng.uniform(), rng.uniform());
+            const float uc = rng.uniform();
+            auto sa = full.sample(wo, u, uc), sb = base.sample(wo, u, uc);
+            REQUIRE(sa.has_value() == sb.has_value());
+            if (!sa) continue;
+            REQUIRE(sa->wi == sb->wi);
+            REQUIRE(sa->f == sb->f);
+            REQUIRE(sa->pdf == sb->pdf);
+            REQUIRE(sa->specular == sb->specular);
+        }
+    }
+    CHECK(cases > 5000);
+    // A material with a layer is not base-only.
+    PbrParams coat;
+    coat.clearcoat = 0.5f;
+    PbrParams sheen;
+    sheen.sheen_color = Vec3(0.1f);
+    PbrParams glass;
+    glass.transmission = 1.0f;
+    CHECK(!base_lobes_only(coat));
+    CHECK(!base_lobes_only(sheen));
+    CHECK(!base_lobes_only(glass));
+}
