@@ -66,7 +66,12 @@ size_t append_mesh(MeshGeometry& g, const MeshDesc& mesh, bool flips, PosFn pos,
     std::vector<Vec3> p(nv);
     for (size_t i = 0; i < nv; ++i) p[i] = pos(mesh.positions[i]);
     const auto base = static_cast<uint32_t>(g.normals.size());
+    // Grown once: element-wise growth would copy (and page-fault in) each array many times.
+    g.tris.reserve(g.tris.size() + mesh.indices.size() / 3);
+    g.vidx.reserve(g.vidx.size() + mesh.indices.size());
     if (has_attr) {
+        g.normals.reserve(base + nv), g.uvs.reserve(base + nv), g.uvs1.reserve(base + nv);
+        g.tangents.reserve(base + nv), g.colors.reserve(base + nv);
         for (size_t i = 0; i < nv; ++i) {
             Vec3 n(0.0f);
             Vec4 t(0.0f);

@@ -17,9 +17,39 @@ std::string rgb_str(const Vec3& c) {
 float finite_or(float v, float fallback) { return std::isfinite(v) ? v : fallback; }
 }  // namespace
 
+BackgroundDesc effective_background(const SceneDesc& desc, const std::optional<Vec3>& background_override) {
+    BackgroundDesc bg = desc.background;
+    if (background_override) {
+        bg = BackgroundDesc{};
+        bg.color = *background_override;
+    }
+    bg.intensity = std::fmax(0.0f, finite_or(bg.intensity, 1.0f));
+    return bg;
+}
+
+namespace {
+// The sky table of `previous` serves when the background and sun are as they were.
+bool previous_sky_serves(const SceneLighting* previous, const BackgroundDesc& bg, const SunDesc& sun) {
+    return previous && previous->env && previous->baked_background == bg && previous->baked_sun == sun &&
+           previous->env_source == "sky";
+}
+}  // namespace
+
+std::future<SkyBake> start_sky_bake(const SceneDesc& desc, const std::optional<Vec3>& background_override,
+                                    const SceneLighting* previous) {
+    const BackgroundDesc bg = effective_background(desc, background_override);
+    if (bg.kind != BackgroundDesc::Kind::Sky || previous_sky_serves(previous, bg, desc.sun)) return {};
+    return std::async(std::launch::async, [bg, sun = desc.sun] {
+        const auto t0 = std::chrono::steady_clock::now();
+        SkyBake b{bake_sky(bg, sun), 0.0};
+        b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return b;
+    });
+}
+
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
-                            Diagnostics& diag, const SceneLighting* previous) {
+                            Diagnostics& diag, const SceneLighting* previous, std::future<SkyBake>* sky) {
     SceneLighting lt;
     const FileLoc loc{desc.name, 0};
     if (!bounds.empty()) {
@@ -28,12 +58,7 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
         if (!std::isfinite(lt.radius) || !is_finite(lt.center)) lt = SceneLighting{};
     }
     const double r = double(lt.radius);
-    BackgroundDesc bg = desc.background;
-    if (background_override) {
-        bg = BackgroundDesc{};
-        bg.color = *background_override;
-    }
-    bg.intensity = std::fmax(0.0f, finite_or(bg.intensity, 1.0f));
+    const BackgroundDesc bg = effective_background(desc, background_override);
     lt.background_kind = bg.kind;
     lt.baked_background = bg;
     lt.baked_sun = desc.sun;
@@ -66,9 +91,17 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
         if (!(bg.turbidity >= 1.0f && bg.turbidity <= 20.0f))
             diag.warning(loc, "sky turbidity " + std::to_string(bg.turbidity) + " outside [1, 20]: clamped");
         auto t0 = std::chrono::steady_clock::now();
-        if (same_inputs && previous->baked_sun == desc.sun && previous->env_source == "sky") lt.env = previous->env;
-        else lt.env = std::make_shared<const EnvironmentMap>(bake_sky(bg, desc.sun));
-        lt.sky_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (previous_sky_serves(previous, bg, desc.sun)) {
+            lt.env = previous->env;
+        } else if (sky && sky->valid()) {  // started by start_sky_bake: its own time counts
+            SkyBake b = sky->get();
+            lt.env = std::make_shared<const EnvironmentMap>(std::move(b.map));
+            lt.sky_bake_seconds = b.seconds;
+        } else {
+            lt.env = std::make_shared<const EnvironmentMap>(bake_sky(bg, desc.sun));
+        }
+        if (!(lt.sky_bake_seconds > 0.0))
+            lt.sky_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         lt.env_source = "sky";
         effects.add(Effect::Sky);
     } else {

@@ -5,6 +5,7 @@
 // lights by power. Power estimates of distant lights follow pbrt: pi r^2 times the radiance
 // integrated over directions (environment) or the irradiance (sun, directional), with r the
 // radius of the scene's bounding sphere.
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,10 +43,27 @@ struct SceneLighting {
     float far_distance(const Vec3& p) const { return 2.0f * (glm::length(p - center) + radius) + 1.0f; }
 };
 
+/// The background the lighting is baked from: the scene's, or a constant one for
+/// `background_override`, with a finite non-negative intensity.
+BackgroundDesc effective_background(const SceneDesc& desc, const std::optional<Vec3>& background_override);
+
+/// A sky table baked off the caller's thread, and how long that took.
+struct SkyBake {
+    EnvironmentMap map;
+    double seconds = 0.0;
+};
+/// Starts baking the sky table on its own thread when bake_lighting will need a new one (the
+/// background is a sky that `previous` does not already hold), so that it runs while the
+/// geometry is built; an empty future otherwise.
+std::future<SkyBake> start_sky_bake(const SceneDesc& desc, const std::optional<Vec3>& background_override,
+                                    const SceneLighting* previous);
+
 /// Bakes the lighting of `desc` for a scene with geometry `bounds`. `background_override`
-/// replaces the background by that constant radiance. Appends lights to `lights`.
+/// replaces the background by that constant radiance. Appends lights to `lights`. `sky`: the
+/// table start_sky_bake began for the same arguments (waited for here), if any.
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
-                            Diagnostics& diag, const SceneLighting* previous = nullptr);
+                            Diagnostics& diag, const SceneLighting* previous = nullptr,
+                            std::future<SkyBake>* sky = nullptr);
 
 }  // namespace ptcr

@@ -32,6 +32,9 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     RenderScene& s = *scene;
     const FileLoc loc{desc.name, 0};
 
+    // The sky table (if a new one is needed) bakes on its own thread meanwhile.
+    std::future<SkyBake> sky = start_sky_bake(desc, opt.background_override, reuse ? &reuse->lighting_ : nullptr);
+
     // Textures first: materials refer to them.
     s.textures_ = bake_textures(desc, reuse ? &reuse->textures_ : nullptr);
     diag.append(s.textures_.diag);
@@ -51,7 +54,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 
     // Background, sun and punctual lights join the area lights (renderer/lights/scene_lighting.h).
     s.lighting_ = bake_lighting(desc, opt.background_override, s.geometry_.bounds(), s.lights_, s.effects_, diag,
-                                reuse ? &reuse->lighting_ : nullptr);
+                                reuse ? &reuse->lighting_ : nullptr, &sky);
     const LightSelection selection = s.lights_.size() > kMaxTreeLights ? LightSelection::Power : opt.light_selection;
     s.light_sampler_.build(s.lights_, LightShapes{s.emitter_tris_, s.geometry_.spheres(), s.lighting_.punctual},
                            selection);
