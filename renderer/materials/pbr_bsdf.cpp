@@ -75,9 +75,8 @@ float PbrBsdfT<kLayers>::coat_scale(float mu) const {
 }
 
 template <bool kLayers>
-Vec3 PbrBsdfT<kLayers>::diffuse_scale(float mu_o, float mu_i) const {
+Vec3 PbrBsdfT<kLayers>::diffuse_scale(const Vec3& eo, float mu_i) const {
     const BsdfTables& t = bsdf_tables();
-    Vec3 eo = t.ggx_albedo(mu_o, p_.roughness, spec_f0_, spec_f90_);
     Vec3 ei = t.ggx_albedo(mu_i, p_.roughness, spec_f0_, spec_f90_);
     Vec3 denom = glm::max(Vec3(1.0f) - spec_avg_, Vec3(1e-4f));
     return glm::clamp((Vec3(1.0f) - eo) * (Vec3(1.0f) - ei) / denom, Vec3(0.0f), Vec3(4.0f));
@@ -94,7 +93,16 @@ Vec3 PbrBsdfT<kLayers>::metal_ms(float mu_o, float mu_i) const {
 }
 
 template <bool kLayers>
-void PbrBsdfT<kLayers>::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
+const typename PbrBsdfT<kLayers>::WoTerms& PbrBsdfT<kLayers>::at(const Vec3& wo) const {
+    if (!(wo_.wo == wo)) {
+        lobe_probs(wo, wo_.pr, wo_.e_spec);
+        wo_.wo = wo;
+    }
+    return wo_;
+}
+
+template <bool kLayers>
+void PbrBsdfT<kLayers>::lobe_probs(const Vec3& wo, float pr[kNumLobes], Vec3& e_spec) const {
     const BsdfTables& t = bsdf_tables();
     const float mu = std::fabs(wo.z);
     const float r = p_.roughness;
@@ -117,8 +125,10 @@ void PbrBsdfT<kLayers>::lobe_probs(const Vec3& wo, float pr[kNumLobes]) const {
         if (!metal_.dist.effectively_smooth())
             pr[kMetalMs] = sb * metal_w_ * lum(metal_fms_) * std::max(0.0f, 1.0f - (t.ggx_a(mu, r) + t.ggx_b(mu, r)));
     }
+    e_spec = Vec3(0.0f);
     if (dielectric_w_ > 0.0f) {
         const Vec3 es = t.ggx_albedo(mu, r, spec_f0_, spec_f90_);
+        e_spec = es;
         pr[kSpec] = sb * dielectric_w_ * lum(es);
         pr[kDiffuse] = sb * dielectric_w_ * lum(p_.base_color * (Vec3(1.0f) - es));
     }
@@ -140,7 +150,7 @@ Vec3 PbrBsdfT<kLayers>::eval(const Vec3& wo, const Vec3& wi) const {
     if (refl) {
         if (metal_w_ > 0) base += metal_w_ * (metal_.eval(wo, wi) + metal_ms(mo, mi));
         if (dielectric_w_ > 0)
-            base += dielectric_w_ * (spec_.eval(wo, wi) + p_.base_color * kInvPi * diffuse_scale(mo, mi));
+            base += dielectric_w_ * (spec_.eval(wo, wi) + p_.base_color * kInvPi * diffuse_scale(at(wo).e_spec, mi));
     }
     if (kLayers && trans_w_ > 0) base += trans_w_ * (p_.thin_walled ? thin_.eval(wo, wi) : glass_.eval(wo, wi));
     Vec3 f = base;
@@ -154,8 +164,7 @@ Vec3 PbrBsdfT<kLayers>::eval(const Vec3& wo, const Vec3& wi) const {
 
 template <bool kLayers>
 float PbrBsdfT<kLayers>::pdf(const Vec3& wo, const Vec3& wi) const {
-    float pr[kNumLobes];
-    lobe_probs(wo, pr);
+    const float* pr = at(wo).pr;
     float p = 0.0f;
     if (kLayers && pr[kSheen] > 0) p += pr[kSheen] * SheenLobe::pdf(wo, wi);
     if (kLayers && pr[kCoat] > 0) p += pr[kCoat] * coat_.pdf(wo, wi);
@@ -170,8 +179,7 @@ float PbrBsdfT<kLayers>::pdf(const Vec3& wo, const Vec3& wi) const {
 template <bool kLayers>
 std::optional<BsdfSample> PbrBsdfT<kLayers>::sample(const Vec3& wo, Vec2 u, float uc) const {
     if (wo.z == 0.0f) return std::nullopt;
-    float pr[kNumLobes];
-    lobe_probs(wo, pr);
+    const float* pr = at(wo).pr;
     // Choose a lobe; reuse the remainder of uc inside the chosen lobe.
     int lobe = -1;
     float acc = 0.0f, u_lobe = 0.0f;

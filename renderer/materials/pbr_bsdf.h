@@ -17,6 +17,7 @@
 // - clearcoat (IOR 1.5 GGX) and sheen (Charlie) layers scale what is below them by one minus
 //   their albedo at both directions (reciprocal, never above one).
 // Lobes are chosen for sampling in proportion to their estimated albedo at wo.
+#include <limits>
 #include <optional>
 
 #include "renderer/materials/lobes.h"
@@ -60,11 +61,20 @@ public:
 
 private:
     enum Lobe { kSheen, kCoat, kMetal, kMetalMs, kSpec, kDiffuse, kTrans, kNumLobes };
-    void lobe_probs(const Vec3& wo, float probs[kNumLobes]) const;
+    /// Lobe selection probabilities at wo, and the specular layer's albedo E(wo).
+    void lobe_probs(const Vec3& wo, float probs[kNumLobes], Vec3& e_spec) const;
+    /// What depends on wo alone, computed once per wo: a path vertex asks for the same wo in
+    /// sample(), eval() and pdf() (BSDF and light samples), so its table lookups run once.
+    struct WoTerms {
+        Vec3 wo{std::numeric_limits<float>::quiet_NaN()};
+        float pr[kNumLobes] = {};
+        Vec3 e_spec{0.0f};
+    };
+    const WoTerms& at(const Vec3& wo) const;
     float sheen_scale(float mu) const;
     float coat_scale(float mu) const;
     float layer_scale(float mu) const { return sheen_scale(mu) * coat_scale(mu); }
-    Vec3 diffuse_scale(float mu_o, float mu_i) const;
+    Vec3 diffuse_scale(const Vec3& eo, float mu_i) const;  ///< eo: E(wo) of the specular layer
     Vec3 metal_ms(float mu_o, float mu_i) const;
 
     PbrParams p_;
@@ -76,6 +86,7 @@ private:
     float e1_avg_ = 1.0f;
     float metal_w_, dielectric_w_, trans_w_;
     bool all_specular_ = false;
+    mutable WoTerms wo_;  ///< a cache: a PbrBsdfT is used by one thread (per path vertex)
 };
 
 using PbrBsdf = PbrBsdfT<true>;
