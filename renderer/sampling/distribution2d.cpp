@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/sampling/cdf_search.h"
-
 namespace ptcr {
 
 namespace {
@@ -23,10 +21,9 @@ double build_cdf(const float* f, size_t n, double* cdf) {
 }
 
 // A point in [0, 1) from cells [cdf[i], cdf[i+1]) of heights f; its pdf and cell.
-float sample_cdf(const float* f, const double* cdf, const uint32_t* guide, size_t n, double integral, float u,
-                 float* pdf, size_t* cell) {
+float sample_cdf(const float* f, const double* cdf, size_t n, double integral, float u, float* pdf, size_t* cell) {
     // Last i with cdf[i] <= u (zero-width cells are skipped by the search).
-    const double* it = guided_upper_bound(cdf, n, guide, double(u));
+    const double* it = std::upper_bound(cdf, cdf + n + 1, double(u));
     size_t i = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf) - 1));
     i = std::min(i, n - 1);
     while (i > 0 && f[i] == 0.0f && integral > 0.0) --i;  // rounding at the ends only
@@ -41,14 +38,13 @@ float clean(float v) { return (v > 0.0f && std::isfinite(v)) ? v : 0.0f; }
 
 }  // namespace
 
-PiecewiseConstant1D::PiecewiseConstant1D(const float* f, size_t n) : func_(f, f + n), cdf_(n + 1), guide_(n + 1) {
+PiecewiseConstant1D::PiecewiseConstant1D(const float* f, size_t n) : func_(f, f + n), cdf_(n + 1) {
     for (float& v : func_) v = clean(v);
     integral_ = n ? build_cdf(func_.data(), n, cdf_.data()) : 0.0;
-    if (n) build_cdf_guide(cdf_.data(), n, guide_.data());
 }
 
 float PiecewiseConstant1D::sample(float u, float* pdf, size_t* cell) const {
-    return sample_cdf(func_.data(), cdf_.data(), guide_.data(), func_.size(), integral_, u, pdf, cell);
+    return sample_cdf(func_.data(), cdf_.data(), func_.size(), integral_, u, pdf, cell);
 }
 
 float PiecewiseConstant1D::pdf(float x) const {
@@ -67,12 +63,10 @@ Distribution2D::Distribution2D(const std::vector<float>& f, int width, int heigh
     func_.resize(W * H);
     for (size_t i = 0; i < W * H; ++i) func_[i] = clean(f[i]);
     cdf_.resize(H * (W + 1));
-    guide_.resize(H * (W + 1));
     row_integral_.resize(H);
     std::vector<float> marg(H);
     for (size_t y = 0; y < H; ++y) {
         row_integral_[y] = build_cdf(func_.data() + y * W, W, cdf_.data() + y * (W + 1));
-        build_cdf_guide(cdf_.data() + y * (W + 1), W, guide_.data() + y * (W + 1));
         marg[y] = static_cast<float>(row_integral_[y]);
     }
     marginal_ = PiecewiseConstant1D(marg.data(), marg.size());
@@ -83,8 +77,7 @@ Vec2 Distribution2D::sample(Vec2 u, float* pdf) const {
     size_t row = 0;
     const auto W = size_t(width_);
     float v = marginal_.sample(u.y, &pv, &row);
-    float x = sample_cdf(func_.data() + row * W, cdf_.data() + row * (W + 1), guide_.data() + row * (W + 1), W,
-                         row_integral_[row], u.x, &pu, nullptr);
+    float x = sample_cdf(func_.data() + row * W, cdf_.data() + row * (W + 1), W, row_integral_[row], u.x, &pu, nullptr);
     if (pdf) *pdf = pv * pu;
     return {x, v};
 }

@@ -2,7 +2,6 @@
 // Continuous piecewise-constant distributions on [0,1) and [0,1)^2 (pbrt's
 // PiecewiseConstant1D/2D): used to importance-sample environment maps and the baked sky.
 #include <cstddef>
-#include <cstdint>
 #include <vector>
 
 #include "engine/math.h"
@@ -26,7 +25,6 @@ public:
 private:
     std::vector<float> func_;
     std::vector<double> cdf_;  ///< size() + 1 entries
-    std::vector<uint32_t> guide_;  ///< size() + 1 entries (cdf_search.h)
     double integral_ = 0.0;
 };
 
@@ -48,7 +46,6 @@ private:
     // row integrals.
     std::vector<float> func_;
     std::vector<double> cdf_;
-    std::vector<uint32_t> guide_;  ///< per row, width + 1 entries (cdf_search.h)
     std::vector<double> row_integral_;
     PiecewiseConstant1D marginal_;
 };

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "renderer/sampling/cdf_search.h"
-
 namespace ptcr {
 
 Distribution1D::Distribution1D(const std::vector<double>& weights) {
@@ -19,15 +17,12 @@ Distribution1D::Distribution1D(const std::vector<double>& weights) {
         pmf_[i] = static_cast<float>(w / total);
     }
     cdf_.back() = 1.0;
-    guide_.resize(cdf_.size());
-    build_cdf_guide(cdf_.data(), pmf_.size(), guide_.data());
 }
 
 size_t Distribution1D::sample(float u) const {
     // First i with cdf_[i + 1] > u, skipping zero-probability entries.
-    // (cdf_[0] = 0 <= u, so the search over the whole table finds the same entry.)
-    const double* it = guided_upper_bound(cdf_.data(), pmf_.size(), guide_.data(), double(u));
-    size_t i = it == cdf_.data() ? 0 : static_cast<size_t>(it - cdf_.data()) - 1;
+    auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), double(u));
+    size_t i = static_cast<size_t>(it - cdf_.begin()) - 1;
     i = std::min(i, pmf_.size() - 1);
     while (pmf_[i] == 0.0f && i > 0) --i;  // only reachable through rounding at the ends
     return i;

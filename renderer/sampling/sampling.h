@@ -1,7 +1,6 @@
 #pragma once
 // Warps from the unit square to directions and shapes, with their densities.
 #include <cmath>
-#include <cstdint>
 #include <vector>
 
 #include "engine/math.h"
@@ -94,7 +93,6 @@ public:
 private:
     std::vector<float> pmf_;
     std::vector<double> cdf_;  ///< size() + 1 entries, cdf_[0] = 0, cdf_.back() = 1
-    std::vector<uint32_t> guide_;  ///< size() + 1 entries (cdf_search.h)
 };
 
 }  // namespace ptcr

@@ -1,15 +1,11 @@
 // Every sampling routine against its pdf: chi-square fits, pdf integrals, sample/pdf agreement.
 #include <catch2/catch.hpp>
 
-#include <cmath>
-#include <random>
-
 #include "chi2.h"
 #include "engine/mesh_shapes.h"
 #include "renderer/lights/lights.h"
 #include "renderer/materials/material.h"
 #include "renderer/scene/render_scene.h"
-#include "renderer/sampling/cdf_search.h"
 #include "renderer/sampling/sampler.h"
 #include "renderer/sampling/sampling.h"
 #include "test_util.h"
@@ -229,42 +225,5 @@ TEST_CASE("Sampler values are keyed by pixel, sample and dimension only", "[samp
         float v = a.get1d();
         REQUIRE(v >= 0.0f);
         REQUIRE(v < 1.0f);
-    }
-}
-
-TEST_CASE("A CDF guide table finds what a full binary search finds", "[sampling]") {
-    // Tables with runs of zero-width cells, one dominant cell, tiny and large sizes; queries at
-    // random, at every cdf entry, at every guide step k/n and next to them, and out of range.
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
-    for (size_t n : {size_t(1), size_t(2), size_t(3), size_t(7), size_t(512), size_t(1000), size_t(100003)}) {
-        for (int shape = 0; shape < 3; ++shape) {
-            std::vector<double> w(n);
-            for (size_t i = 0; i < n; ++i) {
-                w[i] = uni(rng);
-                if (shape == 1 && (i / 5) % 3 == 0) w[i] = 0.0;  // zero runs
-                if (shape == 2) w[i] = i == n / 2 ? 1e6 : 1e-6 * w[i];  // one spike
-            }
-            std::vector<double> cdf(n + 1, 0.0);
-            for (size_t i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + w[i];
-            for (double& c : cdf) c /= cdf[n] > 0 ? cdf[n] : 1.0;
-            cdf[n] = 1.0;
-            std::vector<uint32_t> guide(n + 1);
-            build_cdf_guide(cdf.data(), n, guide.data());
-            std::vector<double> qs = {0.0, -0.5, 1.0, 1.5, std::nextafter(1.0, 0.0), std::nan("")};
-            for (size_t i = 0; i <= n; ++i) {
-                qs.push_back(cdf[i]);
-                qs.push_back(std::nextafter(cdf[i], 0.0));
-                qs.push_back(double(i) / double(n));
-                qs.push_back(std::nextafter(double(i) / double(n), 2.0));
-                if (qs.size() > 4000) break;
-            }
-            for (int i = 0; i < 4000; ++i) qs.push_back(uni(rng));
-            for (double u : qs) {
-                INFO("n " << n << " shape " << shape << " u " << u);
-                REQUIRE(guided_upper_bound(cdf.data(), n, guide.data(), u) ==
-                        std::upper_bound(cdf.data(), cdf.data() + n + 1, u));
-            }
-        }
     }
 }
