@@ -1,5 +1,6 @@
 #include "renderer/geometry/mesh_geometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -66,12 +67,15 @@ size_t append_mesh(MeshGeometry& g, const MeshDesc& mesh, bool flips, PosFn pos,
     std::vector<Vec3> p(nv);
     for (size_t i = 0; i < nv; ++i) p[i] = pos(mesh.positions[i]);
     const auto base = static_cast<uint32_t>(g.normals.size());
-    // Grown once: element-wise growth would copy (and page-fault in) each array many times.
-    g.tris.reserve(g.tris.size() + mesh.indices.size() / 3);
-    g.vidx.reserve(g.vidx.size() + mesh.indices.size());
+    // Grown ahead, geometrically (appending many meshes to the flat geometry must not copy it
+    // once per mesh): element-wise growth would copy and page-fault each array many times.
+    auto grow = [](auto& v, size_t extra) {
+        if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
+    };
+    grow(g.tris, mesh.indices.size() / 3);
+    grow(g.vidx, mesh.indices.size());
     if (has_attr) {
-        g.normals.reserve(base + nv), g.uvs.reserve(base + nv), g.uvs1.reserve(base + nv);
-        g.tangents.reserve(base + nv), g.colors.reserve(base + nv);
+        grow(g.normals, nv), grow(g.uvs, nv), grow(g.uvs1, nv), grow(g.tangents, nv), grow(g.colors, nv);
         for (size_t i = 0; i < nv; ++i) {
             Vec3 n(0.0f);
             Vec4 t(0.0f);
