@@ -111,7 +111,8 @@ void App::replace_document(SceneDesc scene, const std::string& path, std::shared
         // The renderer gets the loader's copy now; the document's version 0 is what it shows.
         sync_.seen_version = doc_->version();
         static_cast<void>(doc_->take_changes());
-        ctrl_.set_scene(std::move(render_copy), SceneVersion{sync_.doc_generation, sync_.seen_version}.key());
+        ctrl_.set_scene(std::move(render_copy), SceneVersion{sync_.doc_generation, sync_.seen_version}.key(),
+                        doc_->selected());
         sync_.scene_dirty = false;
     }
     // The viewer camera: the scene's first camera, or one framing the scene.
@@ -260,7 +261,7 @@ void App::sync_render() {
     // of ms), so while a bake is still pending only the newest version is sent afterwards.
     if (sync_.scene_dirty && !ctrl_.bake_pending()) {
         ctrl_.set_scene(std::make_shared<const SceneDesc>(doc_->scene()),
-                        SceneVersion{sync_.doc_generation, sync_.seen_version}.key());
+                        SceneVersion{sync_.doc_generation, sync_.seen_version}.key(), doc_->selected());
         sync_.scene_dirty = false;
     }
     if (view_.autofocus) autofocus();

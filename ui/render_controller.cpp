@@ -42,14 +42,18 @@ void RenderController::post(const std::function<void(Request&)>& change, bool co
     wake_.notify_all();
 }
 
-void RenderController::set_scene(std::shared_ptr<const SceneDesc> scene, uint64_t version) {
+void RenderController::set_scene(std::shared_ptr<const SceneDesc> scene, uint64_t version, int edit_object) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (request_.scene && request_.scene_version == version) return;
+        if (request_.scene && request_.scene_version == version) {
+            request_.edit_object = edit_object;  // for the next bake; not a reason to bake
+            return;
+        }
     }
     post([&](Request& r) {
         r.scene = std::move(scene);
         r.scene_version = version;
+        r.edit_object = edit_object;
     });
 }
 

@@ -104,8 +104,10 @@ public:
     RenderController(const RenderController&) = delete;
     RenderController& operator=(const RenderController&) = delete;
 
-    /// A new scene (by version: the same version is not baked again).
-    void set_scene(std::shared_ptr<const SceneDesc> scene, uint64_t version);
+    /// A new scene (by version: the same version is not baked again). `edit_object`: the
+    /// selected object, kept out of the flat geometry at the next bake so that moving it
+    /// re-bakes only the top level (BakeOptions::keep_instanced).
+    void set_scene(std::shared_ptr<const SceneDesc> scene, uint64_t version, int edit_object = -1);
     void set_camera(const CameraDesc& camera);
     void set_resolution(int width, int height);
     void set_settings(const ViewRenderSettings& settings);
@@ -138,6 +140,7 @@ private:
     struct Request {
         std::shared_ptr<const SceneDesc> scene;
         uint64_t scene_version = 0;
+        int edit_object = -1;  ///< BakeOptions::keep_instanced
         CameraDesc camera;
         int width = 0, height = 0;
         ViewRenderSettings settings;

@@ -73,6 +73,7 @@ void RenderController::Worker::bake() {
     Diagnostics diag;
     BakeOptions opt;
     opt.use_bvh = req_.settings.use_bvh;
+    opt.keep_instanced = req_.edit_object;
     auto t0 = Clock::now();
     // The previous bake lends its unchanged parts: moving an object rebuilds only the top level
     // (renderer/scene/render_scene.h).

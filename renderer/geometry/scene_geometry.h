@@ -62,11 +62,13 @@ class SceneGeometry {
 public:
     /// Bakes the visible objects of `desc`: spheres stay analytic, quads, boxes and small
     /// meshes (up to `flatten_triangles` in all; 0: none) join the flat geometry, other meshes
-    /// become instances. Objects with non-finite or degenerate transforms or bad mesh indices
+    /// become instances; so does object `keep_instanced` (the viewer's selection, which the
+    /// user may be dragging: moving it then rebuilds only the top level). Objects with non-finite or degenerate transforms or bad mesh indices
     /// are skipped with a warning in `diag`. Adds the Spheres and ShadingNormals effects when
     /// present. `reuse`: the geometry of an earlier bake.
     static SceneGeometry bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
-                              Diagnostics& diag, EffectSet& effects, size_t flatten_triangles = kDefaultFlattenTriangles);
+                              Diagnostics& diag, EffectSet& effects, size_t flatten_triangles = kDefaultFlattenTriangles,
+                              int32_t keep_instanced = -1);
     /// Default budget of the flat geometry: its rebuild after moving a flat object takes about
     /// 0.1 s on two cores.
     static constexpr size_t kDefaultFlattenTriangles = size_t(1) << 18;

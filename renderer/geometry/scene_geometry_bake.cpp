@@ -23,7 +23,8 @@ bool finite_transform(const Mat4d& m) {
 }  // namespace
 
 SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
-                                  Diagnostics& diag, EffectSet& effects, size_t flatten_triangles) {
+                                  Diagnostics& diag, EffectSet& effects, size_t flatten_triangles,
+                                  int32_t keep_instanced) {
     SceneGeometry g;
     // Which objects go where: spheres are analytic, quads and boxes join the flat world-space
     // geometry, meshes become instances of their (cached) geometry unless they are small enough
@@ -68,6 +69,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     size_t flat_tris = 0;
     std::vector<bool> flat(desc.objects.size(), false);
     for (size_t oi : by_size) {
+        if (static_cast<int64_t>(oi) == keep_instanced) continue;
         const size_t n = tris_of(oi);
         if (n > kFlattenObjectTriangles || flat_tris + n > flatten_triangles) break;
         flat_tris += n;

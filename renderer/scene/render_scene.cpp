@@ -42,7 +42,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
 
     s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
-                                      opt.flatten_triangles);
+                                      opt.flatten_triangles, opt.keep_instanced);
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
     s.specialize_lobes_ = opt.specialize_lobes;
 

@@ -50,6 +50,9 @@ struct BakeOptions {
     /// Materials without sheen, clear coat and transmission shade with the base-lobes BSDF
     /// (false: every PBR material runs the full model, to measure what that costs).
     bool specialize_lobes = true;
+    /// An object kept out of the flat geometry (-1: none): the viewer passes its selection, so
+    /// that dragging it re-bakes only the top level (the first move takes it out once).
+    int32_t keep_instanced = -1;
 };
 
 class RenderScene {

@@ -262,3 +262,46 @@ TEST_CASE("Flattening: an object above the per-object limit stays an instance", 
     CHECK(hb->info.object == 0);
     CHECK(hs->info.object == 1);
 }
+
+TEST_CASE("Flattening: the object being edited stays an instance, so moving it keeps the flat part",
+          "[flatten][reuse]") {
+    test::Rng rng(47);
+    SceneDesc s = mixed_scene(rng, 8);
+    Diagnostics diag;
+    BakeOptions opt;
+    opt.keep_instanced = 3;  // a small-mesh object, flat otherwise
+    auto first = RenderScene::bake(s, opt, diag);
+    auto all_flat = bake(s, SceneGeometry::kDefaultFlattenTriangles);
+    REQUIRE(all_flat->instances().size() == 1);
+    REQUIRE(first->instances().size() == 2);
+    CHECK(first->instances()[1].object == 3);
+    // Dragging it: every step re-bakes with the previous bake; the flat part stays.
+    SceneDesc moved = s;
+    const RenderScene* prev = first.get();
+    std::shared_ptr<const RenderScene> step;
+    for (int i = 0; i < 3; ++i) {
+        moved.objects[3].transform = compose_trs(Vec3d(0.3 * i, 1, -1), Vec3d(10.0 * i, 0, 0), Vec3d(0.9));
+        step = RenderScene::bake(moved, opt, diag, prev);
+        CHECK(step->instances()[0].geom == first->instances()[0].geom);
+        CHECK(step->geometries_built() == 0);
+        prev = step.get();
+    }
+    // The same hits as a fresh bake of the moved scene with the same options, and the same
+    // objects as the all-flat bake (whose floats differ slightly).
+    auto fresh = RenderScene::bake(moved, opt, diag);
+    auto flat = bake(moved, SceneGeometry::kDefaultFlattenTriangles);
+    test::Rng rr(48);
+    int hits = 0;
+    for (int i = 0; i < 2000; ++i) {
+        Ray r{rr.in_box(-9, 9), rr.unit_vector()};
+        auto a = step->intersect(r), b = fresh->intersect(r), c = flat->intersect(r);
+        REQUIRE(a.has_value() == b.has_value());
+        REQUIRE(a.has_value() == c.has_value());
+        if (!a) continue;
+        ++hits;
+        REQUIRE(a->prim == b->prim);
+        REQUIRE(a->t == b->t);
+        REQUIRE(a->info.object == c->info.object);
+    }
+    CHECK(hits > 500);
+}
