@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "engine/math.h"
+#include "engine/scene_desc.h"
 #include "renderer/sampling/sampler.h"
 
 namespace ptcr::test {
@@ -26,5 +27,19 @@ public:
 private:
     uint64_t state_;
 };
+
+/// `n` separate triangles of random shape (edges up to ~0.6) with centres in [-1, 1]^3: an open,
+/// self-overlapping mesh without shading attributes.
+inline MeshDesc jagged_mesh(Rng& rng, int n) {
+    MeshDesc m;
+    for (int i = 0; i < n; ++i) {
+        Vec3 c = rng.in_box(-1, 1);
+        for (int k = 0; k < 3; ++k) {
+            m.indices.push_back(static_cast<uint32_t>(m.positions.size()));
+            m.positions.push_back(c + 0.3f * rng.in_box(-1, 1));
+        }
+    }
+    return m;
+}
 
 }  // namespace ptcr::test

@@ -15,17 +15,7 @@ using namespace ptcr;
 
 namespace {
 
-MeshDesc jagged_mesh(test::Rng& rng, int n) {
-    MeshDesc m;
-    for (int i = 0; i < n; ++i) {
-        Vec3 c = rng.in_box(-1, 1);
-        for (int k = 0; k < 3; ++k) {
-            m.indices.push_back(static_cast<uint32_t>(m.positions.size()));
-            m.positions.push_back(c + 0.3f * rng.in_box(-1, 1));
-        }
-    }
-    return m;
-}
+using test::jagged_mesh;
 
 // Object i uses mesh a (300 triangles) when odd, the sphere mesh b (more triangles) when even;
 // rotation, non-uniform scale, mirrors and translation; one quad, one analytic sphere; every

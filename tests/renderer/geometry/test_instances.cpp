@@ -16,17 +16,7 @@ using namespace ptcr;
 
 namespace {
 
-MeshDesc jagged_mesh(test::Rng& rng, int n) {
-    MeshDesc m;
-    for (int i = 0; i < n; ++i) {
-        Vec3 c = rng.in_box(-1, 1);
-        for (int k = 0; k < 3; ++k) {
-            m.indices.push_back(static_cast<uint32_t>(m.positions.size()));
-            m.positions.push_back(c + 0.3f * rng.in_box(-1, 1));
-        }
-    }
-    return m;
-}
+using test::jagged_mesh;
 
 // Transforms with rotation, non-uniform scale, mirroring and translation.
 Mat4d random_transform(test::Rng& rng, int i) {
