@@ -26,18 +26,10 @@ for p in "${optional[@]}"; do
 done
 [ ${#missing[@]} -eq 0 ] && [ ${#opt_missing[@]} -eq 0 ] && exit 0
 
-if ! command -v apt-get >/dev/null; then
-  echo "error: missing packages (${missing[*]}) and no apt-get; install them by hand" >&2
-  exit 1
-fi
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  if command -v sudo >/dev/null; then SUDO="sudo"; else
-    echo "error: need root or sudo to install: ${missing[*]}" >&2; exit 1
-  fi
-fi
+# shellcheck source=scripts/apt-prepare.sh
+. "$(dirname "${BASH_SOURCE[0]}")/apt-prepare.sh"
+apt_prepare "missing packages (${missing[*]}) and no apt-get; install them by hand" "${missing[@]}"
 echo "installing: ${missing[*]} ${opt_missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

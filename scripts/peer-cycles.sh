@@ -49,18 +49,10 @@ if ! blender_ready; then
     echo "  install it with:  scripts/peer-cycles.sh --install ...   (or: sudo apt-get install ${packages[*]})"
     exit 0
   fi
-  if ! command -v apt-get >/dev/null; then
-    echo "error: no apt-get; install Blender 3.4 and numpy for its Python by hand" >&2
-    exit 1
-  fi
-  SUDO=""
-  if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null; then SUDO="sudo"; else
-      echo "error: need root or sudo to install: ${packages[*]}" >&2; exit 1
-    fi
-  fi
+  # shellcheck source=scripts/apt-prepare.sh
+  . "$root/scripts/apt-prepare.sh"
+  apt_prepare "no apt-get; install Blender 3.4 and numpy for its Python by hand" "${packages[@]}"
   echo "installing: ${packages[*]}"
-  export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"
   blender_ready || { echo "error: Blender still cannot run with numpy" >&2; exit 1; }

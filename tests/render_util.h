@@ -4,6 +4,7 @@
 
 #include "renderer/scene/render_scene.h"
 #include "renderer/session/render_session.h"
+#include "test_util.h"
 
 namespace ptcr::test {
 
@@ -22,6 +23,36 @@ inline FilmSnapshot render_film(const std::shared_ptr<const RenderScene>& scene,
     session.run();
     REQUIRE(session.progress().invalid_samples == 0);
     return session.snapshot();
+}
+
+/// What two scenes must agree on for the same ray.
+enum class SameHit {
+    Exact,   ///< the same primitive at the same distance, of the same object
+    Object,  ///< the same object (the floats of the two may differ)
+};
+
+/// Traces `n` rays with origins in [-9, 9]^3 and random directions (from `seed`) through both
+/// scenes, requiring that both hit or both miss and that hits agree as `same` says. Returns how
+/// many rays hit.
+inline int require_same_hits(const RenderScene& a, const RenderScene& b, uint64_t seed, SameHit same,
+                             int n = 2000) {
+    Rng rr(seed);
+    int hits = 0;
+    for (int i = 0; i < n; ++i) {
+        Ray r{rr.in_box(-9, 9), rr.unit_vector()};
+        auto ha = a.intersect(r);
+        auto hb = b.intersect(r);
+        INFO("ray " << i);
+        REQUIRE(ha.has_value() == hb.has_value());
+        if (!ha) continue;
+        ++hits;
+        if (same == SameHit::Exact) {
+            REQUIRE(ha->prim == hb->prim);
+            REQUIRE(ha->t == hb->t);
+        }
+        REQUIRE(ha->info.object == hb->info.object);
+    }
+    return hits;
 }
 
 }  // namespace ptcr::test

@@ -154,6 +154,19 @@ class Bench:
         return res
 
     # ---- one scene ----
+    def reference(self, sc, who, path, key, render):
+        """A reference image's result: the cached one when `key` matches, else render() it."""
+        if self.cached(path, key):
+            log("%s: %s reference (cached)" % (sc["name"], who))
+            with open(path + ".result.json") as f:
+                return json.load(f)
+        log("%s: %s reference, %d spp" % (sc["name"], who, self.a.ref_spp))
+        result = render()
+        with open(path + ".result.json", "w") as f:
+            json.dump(result, f)
+        self.remember(path, key)
+        return result
+
     def scene(self, sc, sky_map):
         a, d = self.a, os.path.join(self.out, sc["name"])
         os.makedirs(d, exist_ok=True)
@@ -163,28 +176,11 @@ class Bench:
         r = {"name": sc["name"]}
         path = os.path.join(d, "ptcr_ref.exr")
         key = base + self.ptcr_id + ":%d:%s" % (a.ref_spp, self.ptcr_world_args(world))
-        if self.cached(path, key):
-            log("%s: PTCR reference (cached)" % sc["name"])
-            with open(path + ".result.json") as f:
-                r["ptcr_ref"] = json.load(f)
-        else:
-            log("%s: PTCR reference, %d spp" % (sc["name"], a.ref_spp))
-            r["ptcr_ref"] = self.ptcr(sc, world, a.ref_spp, 1, path)
-            with open(path + ".result.json", "w") as f:
-                json.dump(r["ptcr_ref"], f)
-            self.remember(path, key)
+        r["ptcr_ref"] = self.reference(sc, "PTCR", path, key, lambda: self.ptcr(sc, world, a.ref_spp, 1, path))
         path = os.path.join(d, "cycles_ref.exr")
         key = base + self.blender_version + ":%d:%s" % (a.ref_spp, self.script_hash)
-        if self.cached(path, key):
-            log("%s: Cycles reference (cached)" % sc["name"])
-            with open(path + ".result.json") as f:
-                r["cycles_ref"] = json.load(f)
-        else:
-            log("%s: Cycles reference, %d spp" % (sc["name"], a.ref_spp))
-            r["cycles_ref"] = self.cycles(sc, world, a.ref_spp, 1, path, 1)
-            with open(path + ".result.json", "w") as f:
-                json.dump(r["cycles_ref"], f)
-            self.remember(path, key)
+        r["cycles_ref"] = self.reference(sc, "Cycles", path, key,
+                                         lambda: self.cycles(sc, world, a.ref_spp, 1, path, 1))
         log("%s: %d spp, best of %d: PTCR, PTCR --sampler %s, Cycles" % (sc["name"], a.spp, a.repeat, self.alt_sampler))
         for k, sampler in (("ptcr", None), ("ptcr_alt", self.alt_sampler)):
             runs = [self.ptcr(sc, world, a.spp, 0, os.path.join(d, k + ".exr"), sampler) for _ in range(a.repeat)]

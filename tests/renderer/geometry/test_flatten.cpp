@@ -9,6 +9,7 @@
 #include "engine/mesh_shapes.h"
 #include "renderer/geometry/ray.h"
 #include "renderer/scene/render_scene.h"
+#include "render_util.h"
 #include "test_util.h"
 
 using namespace ptcr;
@@ -150,21 +151,7 @@ TEST_CASE("Flattening: a re-bake rebuilds the flat part only when a piece of it 
     CHECK(same->geometries_built() == 0);
 
     auto check_like_fresh = [&](const SceneDesc& d, const RenderScene& re) {
-        auto fresh = bake(d, budget);
-        test::Rng rr(44);
-        int hits = 0;
-        for (int i = 0; i < 2000; ++i) {
-            Ray r{rr.in_box(-9, 9), rr.unit_vector()};
-            auto a = re.intersect(r);
-            auto b = fresh->intersect(r);
-            REQUIRE(a.has_value() == b.has_value());
-            if (!a) continue;
-            ++hits;
-            REQUIRE(a->prim == b->prim);
-            REQUIRE(a->t == b->t);
-            REQUIRE(a->info.object == b->info.object);
-        }
-        CHECK(hits > 500);
+        CHECK(test::require_same_hits(re, *bake(d, budget), 44, test::SameHit::Exact) > 500);
     };
 
     // Moving an instanced object (a sphere mesh, object 2) keeps the flat part.
@@ -280,18 +267,6 @@ TEST_CASE("Flattening: the object being edited stays an instance, so moving it k
     // objects as the all-flat bake (whose floats differ slightly).
     auto fresh = RenderScene::bake(moved, opt, diag);
     auto flat = bake(moved, SceneGeometry::kDefaultFlattenTriangles);
-    test::Rng rr(48);
-    int hits = 0;
-    for (int i = 0; i < 2000; ++i) {
-        Ray r{rr.in_box(-9, 9), rr.unit_vector()};
-        auto a = step->intersect(r), b = fresh->intersect(r), c = flat->intersect(r);
-        REQUIRE(a.has_value() == b.has_value());
-        REQUIRE(a.has_value() == c.has_value());
-        if (!a) continue;
-        ++hits;
-        REQUIRE(a->prim == b->prim);
-        REQUIRE(a->t == b->t);
-        REQUIRE(a->info.object == c->info.object);
-    }
-    CHECK(hits > 500);
+    CHECK(test::require_same_hits(*step, *fresh, 48, test::SameHit::Exact) > 500);
+    CHECK(test::require_same_hits(*step, *flat, 48, test::SameHit::Object) > 500);
 }

@@ -10,6 +10,7 @@
 #include "renderer/geometry/ray.h"
 #include "renderer/scene/render_scene.h"
 #include "renderer/geometry/triangle.h"
+#include "render_util.h"
 #include "test_util.h"
 
 using namespace ptcr;
@@ -187,21 +188,7 @@ TEST_CASE("Re-baking after a move reuses every mesh BVH and gives a fresh bake's
     CHECK(again->instances()[0].geom == first->instances()[0].geom);  // the static quad too
     for (size_t i = 0; i < again->instances().size(); ++i)
         CHECK(again->instances()[i].geom == first->instances()[i].geom);
-    auto fresh = bake(moved);
-    test::Rng rr(10);
-    int hits = 0;
-    for (int i = 0; i < 2000; ++i) {
-        Ray r{rr.in_box(-9, 9), rr.unit_vector()};
-        auto a = again->intersect(r);
-        auto b = fresh->intersect(r);
-        REQUIRE(a.has_value() == b.has_value());
-        if (!a) continue;
-        ++hits;
-        REQUIRE(a->prim == b->prim);
-        REQUIRE(a->t == b->t);
-        REQUIRE(a->info.object == b->info.object);
-    }
-    CHECK(hits > 500);
+    CHECK(test::require_same_hits(*again, *bake(moved), 10, test::SameHit::Exact) > 500);
 
     // Changing a quad rebuilds only the static geometry.
     SceneDesc quad_moved = moved;
