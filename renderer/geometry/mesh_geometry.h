@@ -46,12 +46,12 @@ struct Affine3 {
 /// What one piece of the flat (world-space) geometry was baked from: a quad, a box, or a mesh
 /// object copied into world space (`mesh`, compared by identity; see CowList). If every key
 /// matches, the flat geometry is reused.
-struct StaticShapeKey {
+struct FlatPieceKey {
     ShapeKind shape;
     Mat4d transform;
     int32_t material, object;
     std::shared_ptr<const MeshDesc> mesh;  ///< ShapeKind::Mesh only
-    bool operator==(const StaticShapeKey&) const = default;
+    bool operator==(const FlatPieceKey&) const = default;
 };
 
 /// One mesh's geometry in its own space (or, for the flat part, in world space).
@@ -64,7 +64,7 @@ struct MeshGeometry {
     std::vector<Vec4> colors;
     /// Flat geometry only (otherwise empty): material and object per triangle.
     std::vector<int32_t> tri_material, tri_object;
-    std::vector<StaticShapeKey> static_key;  ///< what the flat geometry was built from
+    std::vector<FlatPieceKey> flat_key;  ///< what the flat geometry was built from
     WideBvh bvh;
     Aabb bounds;
     size_t skipped = 0;   ///< triangles dropped for bad indices or non-finite positions
@@ -97,7 +97,7 @@ struct Instance {
     float normal[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  ///< inverse transpose, row-major
     bool identity = true;  ///< to_world is the identity: rays are not transformed
     bool flips = false;    ///< the transform mirrors (negative determinant)
-    int32_t material = 0;  ///< render-scene material (static geometry: per triangle instead)
+    int32_t material = 0;  ///< render-scene material (flat geometry: per triangle instead)
     int32_t object = -1;
     uint32_t prim_base = 0;  ///< global primitive id of local triangle 0
     std::vector<int32_t> light_of_tri;  ///< per local triangle when any is a light, else empty

@@ -126,7 +126,7 @@ private:
     size_t instance_of(uint32_t prim) const;
     SurfaceInteraction make_interaction(const HitCtx& h, float t) const;
     // Bake steps (scene_geometry_bake.cpp).
-    void bake_flat(const std::vector<StaticShapeKey>& keys, const SceneGeometry* reuse, const FileLoc& loc,
+    void bake_flat(const std::vector<FlatPieceKey>& keys, const SceneGeometry* reuse, const FileLoc& loc,
                    Diagnostics& diag);
     void bake_instances(const SceneDesc& desc, const std::vector<size_t>& mesh_objects, const SceneGeometry* reuse,
                         const FileLoc& loc, Diagnostics& diag);

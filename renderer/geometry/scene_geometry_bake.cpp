@@ -14,6 +14,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The warning for the triangles of `mesh` that baking dropped (none: no warning).
+void warn_skipped(Diagnostics& diag, const FileLoc& loc, const MeshDesc& mesh, size_t skipped) {
+    if (skipped)
+        diag.warning(loc, "mesh '" + mesh.name + "': " + std::to_string(skipped) +
+                              " triangles with bad indices or non-finite positions skipped");
+}
+
 bool finite_transform(const Mat4d& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -29,7 +36,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
     // Which objects go where: spheres are analytic, quads and boxes join the flat world-space
     // geometry, meshes become instances of their (cached) geometry unless they are small enough
     // to join the flat geometry too.
-    std::vector<StaticShapeKey> static_key;
+    std::vector<FlatPieceKey> flat_key;
     std::vector<size_t> mesh_objects;
     for (size_t oi = 0; oi < desc.objects.size(); ++oi) {
         const ObjectDesc& o = desc.objects[oi];
@@ -51,7 +58,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             g.spheres_.push_back(sh);
             g.sphere_info_.push_back(PrimInfo{mat, -1, static_cast<int32_t>(oi)});
         } else if (o.shape == ShapeKind::Quad || o.shape == ShapeKind::Box) {
-            static_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi), nullptr});
+            flat_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi), nullptr});
         } else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
             mesh_objects.push_back(oi);
         } else {
@@ -82,13 +89,13 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             continue;
         }
         const ObjectDesc& o = desc.objects[oi];
-        static_key.push_back({o.shape, o.transform, render_material_index(desc, o.material), static_cast<int32_t>(oi),
+        flat_key.push_back({o.shape, o.transform, render_material_index(desc, o.material), static_cast<int32_t>(oi),
                               desc.meshes.shared(static_cast<size_t>(o.mesh))});
     }
     // In object order, whatever the sizes (the flat geometry's triangle order).
-    std::stable_sort(static_key.begin(), static_key.end(),
-                     [](const StaticShapeKey& a, const StaticShapeKey& b) { return a.object < b.object; });
-    if (!static_key.empty()) g.bake_flat(static_key, reuse, loc, diag);
+    std::stable_sort(flat_key.begin(), flat_key.end(),
+                     [](const FlatPieceKey& a, const FlatPieceKey& b) { return a.object < b.object; });
+    if (!flat_key.empty()) g.bake_flat(flat_key, reuse, loc, diag);
     g.bake_instances(desc, instanced, reuse, loc, diag);
     for (Instance& in : g.instances_) {
         in.prim_base = g.ntri_;
@@ -101,25 +108,23 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
 }
 
 // The flat geometry: instance 0, reused when every quad, box and flat mesh object is as before.
-void SceneGeometry::bake_flat(const std::vector<StaticShapeKey>& static_key, const SceneGeometry* reuse,
+void SceneGeometry::bake_flat(const std::vector<FlatPieceKey>& flat_key, const SceneGeometry* reuse,
                               const FileLoc& loc, Diagnostics& diag) {
     std::shared_ptr<const MeshGeometry> geom;
     if (reuse && !reuse->instances_.empty() && reuse->instances_[0].geom->source == nullptr &&
-        reuse->instances_[0].geom->static_key == static_key) {
+        reuse->instances_[0].geom->flat_key == flat_key) {
         geom = reuse->instances_[0].geom;
     } else {
         auto g = std::make_shared<MeshGeometry>();
         const MeshDesc quad = make_quad_mesh();
         const MeshDesc box = make_box_mesh();
-        for (const StaticShapeKey& k : static_key) {
+        for (const FlatPieceKey& k : flat_key) {
             const MeshDesc& m = k.mesh ? *k.mesh : k.shape == ShapeKind::Quad ? quad : box;
             const size_t skipped = g->skipped;
             append_world_mesh(*g, m, k.transform, k.material, k.object);
-            if (k.mesh && g->skipped > skipped)
-                diag.warning(loc, "mesh '" + k.mesh->name + "': " + std::to_string(g->skipped - skipped) +
-                                      " triangles with bad indices or non-finite positions skipped");
+            if (k.mesh) warn_skipped(diag, loc, *k.mesh, g->skipped - skipped);
         }
-        g->static_key = static_key;
+        g->flat_key = flat_key;
         g->build_bvh();
         bvh_build_seconds_ += g->build_seconds;
         geom = std::move(g);
@@ -154,9 +159,7 @@ void SceneGeometry::bake_instances(const SceneDesc& desc, const std::vector<size
             auto g = build_mesh_geometry(mesh, previous, &refit);
             if (refit) ++geometries_refit_;
             bvh_build_seconds_ += g->build_seconds;
-            if (g->skipped)
-                diag.warning(loc, "mesh '" + mesh->name + "': " + std::to_string(g->skipped) +
-                                      " triangles with bad indices or non-finite positions skipped");
+            warn_skipped(diag, loc, *mesh, g->skipped);
             it = cache.emplace(mesh.get(), std::move(g)).first;
             built_now[mesh.get()] = true;
             ++geometries_built_;

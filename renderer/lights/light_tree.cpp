@@ -11,16 +11,6 @@ namespace {
 double safe_acos(double c) { return std::acos(std::clamp(c, -1.0, 1.0)); }
 double safe_sqrt(double x) { return std::sqrt(std::fmax(0.0, x)); }
 
-// cos(max(0, a - b)) and sin(max(0, a - b)) for angles given by their sines and cosines.
-double cos_sub_clamped(double sin_a, double cos_a, double sin_b, double cos_b) {
-    if (cos_a > cos_b) return 1.0;
-    return cos_a * cos_b + sin_a * sin_b;
-}
-double sin_sub_clamped(double sin_a, double cos_a, double sin_b, double cos_b) {
-    if (cos_a > cos_b) return 0.0;
-    return sin_a * cos_b - cos_a * sin_b;
-}
-
 // pbrt-v4's cost of a node: power x solid-angle measure of the cone x box size x aspect, with
 // the box's size measured by its squared half perimeter instead of its surface area: lights on
 // a plane have flat boxes of near-zero area, and area-based costs then peel off one thin row
@@ -41,33 +31,11 @@ double node_cost(const LightBounds& b, int axis) {
 
 }  // namespace
 
-double LightBounds::importance(const Vec3& p) const {
-    if (!(phi > 0.0f) || box.empty()) return 0.0;
-    const Vec3d pc = Vec3d(box.center());
-    const Vec3d d = Vec3d(p) - pc;
-    const double dist2 = glm::dot(d, d);
-    const double r = 0.5 * glm::length(Vec3d(box.extent()));
-    const double d2 = std::fmax(std::fmax(dist2, r * r), 1e-30);
-    // Angle between the cone axis and the direction from the box to p.
-    double cos_w = dist2 > 0.0 ? glm::dot(Vec3d(w), d) / std::sqrt(dist2) : 1.0;
-    if (two_sided) cos_w = std::fabs(cos_w);
-    cos_w = std::clamp(cos_w, -1.0, 1.0);
-    const double sin_w = safe_sqrt(1.0 - cos_w * cos_w);
-    // Half angle that the box's bounding sphere subtends from p.
-    const double cos_b = dist2 <= r * r ? -1.0 : safe_sqrt(1.0 - r * r / dist2);
-    const double sin_b = safe_sqrt(1.0 - cos_b * cos_b);
-    const double co = double(cos_o), so = safe_sqrt(1.0 - co * co);
-    const double cos_x = cos_sub_clamped(sin_w, cos_w, so, co);
-    const double sin_x = sin_sub_clamped(sin_w, cos_w, so, co);
-    const double cos_p = cos_sub_clamped(sin_x, cos_x, sin_b, cos_b);
-    if (cos_p <= double(cos_e)) return 0.0;
-    const double imp = double(phi) * cos_p / d2;
-    return std::isfinite(imp) ? imp : 0.0;
-}
-
-// The same bound as LightBounds::importance in float, from precomputed terms. Its zero test
-// keeps a margin of 1e-5 in the cosine, so float rounding never rules out a light the exact
-// bound would keep (the bound only has to be conservative).
+// Upper bound (up to a common factor) of the node's contribution at p, pbrt-v4's
+// LightBounds::Importance: power x the cosine of the smallest possible angle between the cone
+// and the direction to p, over the squared distance (clamped to the bounding sphere's radius).
+// Float, from precomputed terms; the zero test keeps a margin of 1e-5 in the cosine, so rounding
+// never rules out a light the exact bound would keep (the bound only has to be conservative).
 float LightTree::Bound::importance(const Vec3& p) const {
     if (!(phi > 0.0f)) return 0.0f;
     const Vec3 d = p - c;

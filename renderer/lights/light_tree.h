@@ -23,9 +23,6 @@ struct LightBounds {
     float cos_o = 1.0f;            ///< cos of the normal cone's half angle (-1 = all directions)
     float cos_e = 0.0f;            ///< cos of the emission spread around each normal
     bool two_sided = false;
-
-    /// Upper bound (up to a common factor) of the light's contribution at `p`.
-    double importance(const Vec3& p) const;
 };
 
 /// The union of two bounds (cone union as in pbrt-v4's DirectionCone).

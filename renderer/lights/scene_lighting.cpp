@@ -28,6 +28,13 @@ BackgroundDesc effective_background(const SceneDesc& desc, const std::optional<V
 }
 
 namespace {
+SkyBake timed_sky_bake(const BackgroundDesc& bg, const SunDesc& sun) {
+    const auto t0 = std::chrono::steady_clock::now();
+    SkyBake b{bake_sky(bg, sun), 0.0};
+    b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return b;
+}
+
 // The sky table of `previous` serves when the background and sun are as they were.
 bool previous_sky_serves(const SceneLighting* previous, const BackgroundDesc& bg, const SunDesc& sun) {
     return previous && previous->env && previous->baked_background == bg && previous->baked_sun == sun &&
@@ -39,12 +46,7 @@ std::future<SkyBake> start_sky_bake(const SceneDesc& desc, const std::optional<V
                                     const SceneLighting* previous) {
     const BackgroundDesc bg = effective_background(desc, background_override);
     if (bg.kind != BackgroundDesc::Kind::Sky || previous_sky_serves(previous, bg, desc.sun)) return {};
-    return std::async(std::launch::async, [bg, sun = desc.sun] {
-        const auto t0 = std::chrono::steady_clock::now();
-        SkyBake b{bake_sky(bg, sun), 0.0};
-        b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        return b;
-    });
+    return std::async(std::launch::async, [bg, sun = desc.sun] { return timed_sky_bake(bg, sun); });
 }
 
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
@@ -90,18 +92,13 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
     } else if (bg.kind == BackgroundDesc::Kind::Sky) {
         if (!(bg.turbidity >= 1.0f && bg.turbidity <= 20.0f))
             diag.warning(loc, "sky turbidity " + std::to_string(bg.turbidity) + " outside [1, 20]: clamped");
-        auto t0 = std::chrono::steady_clock::now();
         if (previous_sky_serves(previous, bg, desc.sun)) {
             lt.env = previous->env;
-        } else if (sky && sky->valid()) {  // started by start_sky_bake: its own time counts
-            SkyBake b = sky->get();
+        } else {  // the table start_sky_bake began, else one baked here; its own time counts
+            SkyBake b = sky && sky->valid() ? sky->get() : timed_sky_bake(bg, desc.sun);
             lt.env = std::make_shared<const EnvironmentMap>(std::move(b.map));
             lt.sky_bake_seconds = b.seconds;
-        } else {
-            lt.env = std::make_shared<const EnvironmentMap>(bake_sky(bg, desc.sun));
         }
-        if (!(lt.sky_bake_seconds > 0.0))
-            lt.sky_bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         lt.env_source = "sky";
         effects.add(Effect::Sky);
     } else {

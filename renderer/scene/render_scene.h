@@ -107,7 +107,7 @@ public:
     /// World-space vertices of emissive triangle `i` (Light::index of a triangle light).
     const TriangleVerts& emitter_triangle(uint32_t i) const { return emitter_tris_[i]; }
     const SphereShape& sphere(size_t i) const { return geometry_.sphere(i); }
-    /// Instances of the top level (the static geometry, when present, is instance 0).
+    /// Instances of the top level (the flat geometry, when present, is instance 0).
     const std::vector<Instance>& instances() const { return geometry_.instances(); }
     /// The top-level BVH over instances and spheres.
     const WideBvh& top_level() const { return geometry_.top_level(); }

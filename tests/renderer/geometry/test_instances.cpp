@@ -38,7 +38,7 @@ SceneDesc instanced_scene(test::Rng& rng, int objects) {
         o.transform = random_transform(rng, i);
         s.add_object(o);
     }
-    ObjectDesc q;  // static geometry and a sphere share the top level with the instances
+    ObjectDesc q;  // flat geometry and a sphere share the top level with the instances
     q.shape = ShapeKind::Quad;
     q.transform = compose_trs(Vec3d(0, -5, 0), Vec3d(0), Vec3d(20));
     s.add_object(q);
@@ -190,7 +190,7 @@ TEST_CASE("Re-baking after a move reuses every mesh BVH and gives a fresh bake's
         CHECK(again->instances()[i].geom == first->instances()[i].geom);
     CHECK(test::require_same_hits(*again, *bake(moved), 10, test::SameHit::Exact) > 500);
 
-    // Changing a quad rebuilds only the static geometry.
+    // Changing a quad rebuilds only the flat geometry.
     SceneDesc quad_moved = moved;
     quad_moved.objects[8].transform = compose_trs(Vec3d(0, -6, 0), Vec3d(0), Vec3d(20));
     auto q = bake(quad_moved, true, false, again.get());
