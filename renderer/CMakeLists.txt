@@ -37,6 +37,7 @@ add_library(ptcr_renderer STATIC
   integrator/integrator.cpp
   # scene/
   scene/render_scene.cpp
+  scene/render_origin.cpp
   # session/
   session/adaptive.cpp
   session/denoise.cpp

@@ -18,6 +18,7 @@ add_executable(ptcr_tests
   renderer/session/test_film.cpp
   renderer/session/test_denoise.cpp
   renderer/session/test_render.cpp
+  renderer/session/test_leaks.cpp
   renderer/image/test_image_io.cpp
   engine/test_scene.cpp
   engine/test_builtin_assets.cpp

@@ -26,8 +26,12 @@ std::optional<SurfaceInteraction> App::pick(double px, double py, Ray* ray_out) 
     c.fstop = 0.0;  // the centre of the lens
     c.aperture_radius = 0.0;
     Camera camera(c, size_.win_w, size_.win_h);
+    camera.set_render_origin(scene->render_origin());
     Ray ray = camera.generate_ray(static_cast<float>(px), static_cast<float>(py), Vec2(0.5f));
-    if (ray_out) *ray_out = ray;
+    if (ray_out) {  // in world space
+        *ray_out = ray;
+        ray_out->o = Vec3(scene->to_world(ray.o));
+    }
     return scene->intersect(ray);
 }
 

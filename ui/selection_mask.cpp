@@ -24,7 +24,8 @@ bool trace_selection_mask(const RenderScene& scene, const CameraDesc& camera, in
     CameraDesc c = camera;
     c.fstop = 0.0;
     c.aperture_radius = 0.0;
-    const Camera cam(c, width, height);
+    Camera cam(c, width, height);
+    cam.set_render_origin(scene.render_origin());
     out.width = width;
     out.height = height;
     out.object = object;

@@ -234,8 +234,8 @@ int run_converge(const ConvergeOptions& o) {
     auto scene = RenderScene::bake(*desc, BakeOptions{}, diag);
     if (report(diag, o.quiet)) return kExitFailure;
     std::string cam_error;
-    const Aabb b = scene->bounds();
-    auto cam = choose_camera(*desc, "", Vec3d(b.empty() ? Vec3(0.0f) : b.lo), Vec3d(b.empty() ? Vec3(0.0f) : b.hi), &cam_error);
+    const auto [lo, hi] = scene->world_bounds();
+    auto cam = choose_camera(*desc, "", lo, hi, &cam_error);
     if (!cam) return usage(cam_error);
     const double aspect = cam->aspect > 0.0 ? cam->aspect : 4.0 / 3.0;
     const int w = o.width;

@@ -30,6 +30,7 @@ int run_info(const InfoOptions& opt) {
     auto scene = RenderScene::bake(*desc, {}, diag);
     report(diag, opt.json);
     const Aabb b = scene->bounds();
+    const auto [lo, hi] = scene->world_bounds();
     double power = 0.0;
     for (const Light& l : scene->lights()) power += l.power();
 
@@ -65,7 +66,7 @@ int run_info(const InfoOptions& opt) {
                                 {"target", {c.target.x, c.target.y, c.target.z}},
                                 {"vfov_deg", c.vfov_deg},
                                 {"aperture_radius", effective_aperture_radius(c)}});
-    if (!b.empty()) j["bounds"] = {{"min", {b.lo.x, b.lo.y, b.lo.z}}, {"max", {b.hi.x, b.hi.y, b.hi.z}}};
+    if (!b.empty()) j["bounds"] = {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}};
     const Vec3& bg = scene->background();
     j["background"] = {bg.x, bg.y, bg.z};
     auto effects = scene->effects().names();
@@ -85,8 +86,7 @@ int run_info(const InfoOptions& opt) {
     std::printf("objects    %zu (%zu meshes, %zu triangles, %zu spheres)\n", desc->objects.size(),
                 desc->meshes.size(), scene->triangle_count(), scene->sphere_count());
     if (!b.empty())
-        std::printf("bounds     (%g, %g, %g) .. (%g, %g, %g)\n", double(b.lo.x), double(b.lo.y),
-                    double(b.lo.z), double(b.hi.x), double(b.hi.y), double(b.hi.z));
+        std::printf("bounds     (%g, %g, %g) .. (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     std::printf("cameras    %zu\n", desc->cameras.size());
     for (size_t i = 0; i < desc->cameras.size(); ++i) {
         const CameraDesc& c = desc->cameras[i];

@@ -25,14 +25,19 @@ constexpr long long kMaxPixels = 64ll * 1024 * 1024;
 
 // Writes OUTPUT.albedo.exr, .normal.exr, .depth.exr and .position.exr next to the image: the
 // guides the film accumulated from the render's own camera paths.
-Failure write_aov_images(const FilmSnapshot& snap, const std::string& output) {
+// Positions are written in world space (the film holds them in render space).
+Failure write_aov_images(const FilmSnapshot& snap, const std::string& output, const Vec3d& render_origin) {
     const AovImages& a = snap.guide_images();
     std::filesystem::path base(output);
     base.replace_extension();
     auto write = [&](const char* name, const std::vector<float>& data, int comps) -> std::optional<std::string> {
         Image img = Image::rgb(a.width, a.height);
         for (size_t i = 0; i < img.f32.size() / 3; ++i)
-            for (size_t c = 0; c < 3; ++c) img.f32[3 * i + c] = data[comps == 3 ? 3 * i + c : i];
+            for (size_t c = 0; c < 3; ++c) {
+                float v = data[comps == 3 ? 3 * i + c : i];
+                if (&data == &a.position) v = static_cast<float>(double(v) + render_origin[static_cast<int>(c)]);
+                img.f32[3 * i + c] = v;
+            }
         std::string path = base.string() + "." + name + ".exr";
         if (auto err = write_image(path, img, DisplaySettings{})) return path + ": " + *err;
         return std::nullopt;
@@ -279,9 +284,8 @@ int run_render(const RenderOptions& o) {
     if (report(diag, o.quiet)) return kExitFailure;
 
     std::string cam_error;
-    const Aabb b = scene->bounds();
-    auto cam = choose_camera(*desc, o.camera, Vec3d(b.empty() ? Vec3(0.0f) : b.lo),
-                             Vec3d(b.empty() ? Vec3(0.0f) : b.hi), &cam_error);
+    const auto [lo, hi] = scene->world_bounds();
+    auto cam = choose_camera(*desc, o.camera, lo, hi, &cam_error);
     if (!cam) return usage(cam_error);
 
     const auto [w, h] = image_size(o, *desc, *cam);
@@ -312,7 +316,7 @@ int run_render(const RenderOptions& o) {
         return kExitFailure;
     }
     if (o.aov) {
-        if (auto err = write_aov_images(snap, output)) {
+        if (auto err = write_aov_images(snap, output, scene->render_origin())) {
             std::fprintf(stderr, "error: %s\n", err->c_str());
             return kExitFailure;
         }

@@ -15,6 +15,10 @@ constexpr float gamma_bound(int n) {
     return (static_cast<float>(n) * kMachineEpsilon) / (1 - static_cast<float>(n) * kMachineEpsilon);
 }
 
+/// A cosine between a computed unit normal and a direction within this of 0 has no reliable
+/// sign (the normal's own rounding): such grazing directions count as lying in the surface.
+inline constexpr float kCosineRoundoff = gamma_bound(8);
+
 inline float next_float_up(float v) {
     if (std::isinf(v) && v > 0.f) return v;
     if (v == -0.f) v = 0.f;

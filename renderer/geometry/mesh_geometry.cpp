@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "renderer/geometry/float_util.h"
+#include "renderer/geometry/rebase.h"
 
 namespace ptcr {
 
@@ -115,13 +117,28 @@ size_t append_mesh(MeshGeometry& g, const MeshDesc& mesh, bool flips, PosFn pos,
 
 }  // namespace
 
+Vec3d local_origin_of(const MeshDesc& mesh) {
+    Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const Vec3& p : mesh.positions) {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    if (!(lo.x <= hi.x)) return Vec3d(0.0);
+    // A float, so that float vertices minus it are exact.
+    return Vec3d(Vec3(rebase_point(Vec3d(lo), Vec3d(hi))));
+}
+
 std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc> mesh, const MeshGeometry* previous,
                                                   bool* refit) {
     if (refit) *refit = false;
     auto g = std::make_shared<MeshGeometry>();
     g->tris.reserve(mesh->indices.size() / 3);
     g->vidx.reserve(mesh->indices.size());
-    append_mesh(*g, *mesh, false, [](const Vec3& p) { return p; },
+    g->local_origin = local_origin_of(*mesh);
+    const Vec3d lo = g->local_origin;
+    const bool moved = lo != Vec3d(0.0);
+    append_mesh(*g, *mesh, false, [&](const Vec3& p) { return moved ? Vec3(Vec3d(p) - lo) : p; },
                 [](const Vec3* n, const Vec4* t, Vec3& n_out, Vec4& t_out) {
                     if (n) {
                         float len = glm::length(*n);
@@ -138,7 +155,7 @@ std::shared_ptr<MeshGeometry> build_mesh_geometry(std::shared_ptr<const MeshDesc
     if (!any_attr) g->vidx.clear();
     const bool can_refit = previous && previous->source && previous->skipped == 0 && g->skipped == 0 &&
                            previous->size() == g->size() && previous->source->indices == mesh->indices &&
-                           !previous->bvh.empty();
+                           previous->local_origin == g->local_origin && !previous->bvh.empty();
     g->source = std::move(mesh);
     if (!can_refit) {
         g->build_bvh();

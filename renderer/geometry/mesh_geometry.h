@@ -67,6 +67,11 @@ struct MeshGeometry {
     std::vector<FlatPieceKey> flat_key;  ///< what the flat geometry was built from
     WideBvh bvh;
     Aabb bounds;
+    /// Object-space position of this geometry's own origin: a mesh whose vertices sit far from
+    /// its origin compared with its size is stored relative to (about) its centre, exactly, so
+    /// that its hits keep their precision (renderer/scene/render_origin.h); instances add this
+    /// translation to their transform.
+    Vec3d local_origin{0.0};
     size_t skipped = 0;   ///< triangles dropped for bad indices or non-finite positions
     bool has_normals = false;
     double build_seconds = 0.0;
@@ -77,6 +82,9 @@ struct MeshGeometry {
     /// Builds the BVH over `tris` (call after filling the arrays).
     void build_bvh();
 };
+
+/// The local_origin build_mesh_geometry gives `mesh` (renderer/geometry/rebase.h).
+Vec3d local_origin_of(const MeshDesc& mesh);
 
 /// Builds a mesh's geometry in object space. Triangles are wound to agree with the authored
 /// normals; bad indices and non-finite positions are dropped and counted in `skipped`.

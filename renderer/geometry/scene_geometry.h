@@ -65,10 +65,11 @@ public:
     /// become instances; so does object `keep_instanced` (the viewer's selection, which the
     /// user may be dragging: moving it then rebuilds only the top level). Objects with non-finite or degenerate transforms or bad mesh indices
     /// are skipped with a warning in `diag`. Adds the Spheres and ShadingNormals effects when
-    /// present. `reuse`: the geometry of an earlier bake.
+    /// present. `reuse`: the geometry of an earlier bake. Positions are baked in render space,
+    /// `world - render_origin` (renderer/scene/render_origin.h), computed in double.
     static SceneGeometry bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
                               Diagnostics& diag, EffectSet& effects, size_t flatten_triangles = kDefaultFlattenTriangles,
-                              int32_t keep_instanced = -1);
+                              int32_t keep_instanced = -1, const Vec3d& render_origin = Vec3d(0.0));
     /// Default budget of the flat geometry: its rebuild after moving a flat object takes about
     /// 0.1 s on two cores.
     static constexpr size_t kDefaultFlattenTriangles = size_t(1) << 18;
@@ -129,7 +130,7 @@ private:
     void bake_flat(const std::vector<FlatPieceKey>& keys, const SceneGeometry* reuse, const FileLoc& loc,
                    Diagnostics& diag);
     void bake_instances(const SceneDesc& desc, const std::vector<size_t>& mesh_objects, const SceneGeometry* reuse,
-                        const FileLoc& loc, Diagnostics& diag);
+                        const FileLoc& loc, Diagnostics& diag, const Vec3d& render_origin);
     void build_top_level();
 
     std::vector<Instance> instances_;

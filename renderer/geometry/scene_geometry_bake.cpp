@@ -31,8 +31,12 @@ bool finite_transform(const Mat4d& m) {
 
 SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* reuse, const FileLoc& loc,
                                   Diagnostics& diag, EffectSet& effects, size_t flatten_triangles,
-                                  int32_t keep_instanced) {
+                                  int32_t keep_instanced, const Vec3d& render_origin) {
     SceneGeometry g;
+    // Render space from world space: exact for the identity (the usual case).
+    const bool rebased = render_origin != Vec3d(0.0);
+    const Mat4d render_from_world = translation_matrix(-render_origin);
+    auto to_render = [&](const Mat4d& m) { return rebased ? render_from_world * m : m; };
     // Which objects go where: spheres are analytic, quads and boxes join the flat world-space
     // geometry, meshes become instances of their (cached) geometry unless they are small enough
     // to join the flat geometry too.
@@ -50,7 +54,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             diag.warning(loc, what + ": material index out of range, using the default material");
         const int32_t mat = render_material_index(desc, o.material);
         if (o.shape == ShapeKind::Sphere) {
-            SphereShape sh = SphereShape::from_transform(o.transform);
+            SphereShape sh = SphereShape::from_transform(to_render(o.transform));
             if (!(sh.area_jacobian_det > 0.0) || !std::isfinite(sh.area_jacobian_det)) {
                 diag.warning(loc, what + ": degenerate sphere transform, skipped");
                 continue;
@@ -58,7 +62,7 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             g.spheres_.push_back(sh);
             g.sphere_info_.push_back(PrimInfo{mat, -1, static_cast<int32_t>(oi)});
         } else if (o.shape == ShapeKind::Quad || o.shape == ShapeKind::Box) {
-            flat_key.push_back({o.shape, o.transform, mat, static_cast<int32_t>(oi), nullptr});
+            flat_key.push_back({o.shape, to_render(o.transform), mat, static_cast<int32_t>(oi), nullptr});
         } else if (o.mesh >= 0 && static_cast<size_t>(o.mesh) < desc.meshes.size()) {
             mesh_objects.push_back(oi);
         } else {
@@ -89,14 +93,14 @@ SceneGeometry SceneGeometry::bake(const SceneDesc& desc, const SceneGeometry* re
             continue;
         }
         const ObjectDesc& o = desc.objects[oi];
-        flat_key.push_back({o.shape, o.transform, render_material_index(desc, o.material), static_cast<int32_t>(oi),
+        flat_key.push_back({o.shape, to_render(o.transform), render_material_index(desc, o.material), static_cast<int32_t>(oi),
                               desc.meshes.shared(static_cast<size_t>(o.mesh))});
     }
     // In object order, whatever the sizes (the flat geometry's triangle order).
     std::stable_sort(flat_key.begin(), flat_key.end(),
                      [](const FlatPieceKey& a, const FlatPieceKey& b) { return a.object < b.object; });
     if (!flat_key.empty()) g.bake_flat(flat_key, reuse, loc, diag);
-    g.bake_instances(desc, instanced, reuse, loc, diag);
+    g.bake_instances(desc, instanced, reuse, loc, diag, render_origin);
     for (Instance& in : g.instances_) {
         in.prim_base = g.ntri_;
         g.instance_prim_base_.push_back(g.ntri_);
@@ -138,7 +142,9 @@ void SceneGeometry::bake_flat(const std::vector<FlatPieceKey>& flat_key, const S
 // Mesh instances. A geometry is built once per mesh and reused from `reuse` when the mesh is the
 // same object (CowList identity: edited meshes are copies).
 void SceneGeometry::bake_instances(const SceneDesc& desc, const std::vector<size_t>& mesh_objects,
-                                   const SceneGeometry* reuse, const FileLoc& loc, Diagnostics& diag) {
+                                   const SceneGeometry* reuse, const FileLoc& loc, Diagnostics& diag,
+                                   const Vec3d& render_origin) {
+    const Mat4d render_from_world = translation_matrix(-render_origin);
     std::unordered_map<const MeshDesc*, std::shared_ptr<const MeshGeometry>> cache;
     if (reuse)
         for (const Instance& in : reuse->instances_)
@@ -172,7 +178,11 @@ void SceneGeometry::bake_instances(const SceneDesc& desc, const std::vector<size
         in.geom = it->second;
         in.material = render_material_index(desc, o.material);
         in.object = static_cast<int32_t>(oi);
-        in.set_transform(o.transform);
+        {
+            Mat4d m = render_origin != Vec3d(0.0) ? render_from_world * o.transform : o.transform;
+            if (in.geom->local_origin != Vec3d(0.0)) m = m * translation_matrix(in.geom->local_origin);
+            in.set_transform(m);
+        }
         const Aabb& lb = in.geom->bounds;
         for (int c = 0; c < 8; ++c) {
             Vec3 corner((c & 1) ? lb.hi.x : lb.lo.x, (c & 2) ? lb.hi.y : lb.lo.y, (c & 4) ? lb.hi.z : lb.lo.z);

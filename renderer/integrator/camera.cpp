@@ -15,6 +15,7 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : width_(width), h
     if (!(glm::length(r) > 1e-9)) r = glm::cross(f, std::fabs(f.y) < 0.9 ? Vec3d(0, 1, 0) : Vec3d(1, 0, 0));
     r = glm::normalize(r);
     Vec3d u = glm::cross(r, f);
+    world_position_ = desc.position;
     origin_ = Vec3(desc.position);
     forward_ = Vec3(f);
     right_ = Vec3(r);
@@ -26,6 +27,8 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : width_(width), h
     double fd = desc.focus_distance > 0.0 ? desc.focus_distance : glm::length(desc.target - desc.position);
     focus_distance_ = static_cast<float>(fd > 0.0 ? fd : 1.0);
 }
+
+void Camera::set_render_origin(const Vec3d& origin) { origin_ = Vec3(world_position_ - origin); }
 
 Ray Camera::generate_ray(float fx, float fy, Vec2 u_lens) const {
     float sx = (2.0f * fx / static_cast<float>(width_) - 1.0f) * tan_half_v_ * aspect_;

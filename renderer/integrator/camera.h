@@ -12,6 +12,10 @@ public:
     /// horizontal one.
     Camera(const CameraDesc& desc, int width, int height);
 
+    /// Places the camera in render space, `world - origin` (RenderScene::render_origin()),
+    /// from its double-precision world position. Idempotent; RenderSession calls it.
+    void set_render_origin(const Vec3d& origin);
+
     /// A primary ray through film position (fx, fy) in pixels (0,0 = top-left corner) with lens
     /// sample `u_lens` in [0,1)^2. The direction is normalized.
     Ray generate_ray(float fx, float fy, Vec2 u_lens) const;
@@ -24,6 +28,7 @@ public:
     int height() const { return height_; }
 
 private:
+    Vec3d world_position_{0.0};
     Vec3 origin_{0.0f}, right_{1, 0, 0}, up_{0, 1, 0}, forward_{0, 0, -1};
     float tan_half_v_ = 0.414f, aspect_ = 1.0f;
     float lens_radius_ = 0.0f, focus_distance_ = 1.0f;

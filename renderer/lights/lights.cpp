@@ -145,7 +145,9 @@ float LightSampler::pmf(size_t light, const Vec3& p) const {
 
 Vec3 emission_toward(const Vec3& le, bool two_sided, bool cosine, const Vec3& ng, const Vec3& w) {
     float c = glm::dot(ng, w) / std::max(glm::length(w), 1e-30f);
-    if (!two_sided && c <= 0.0f) return Vec3(0.0f);
+    // One-sided: a cosine within its rounding error of 0 (a computed unit normal against a
+    // direction) has no reliable sign, and would let the back of the emitter shine.
+    if (!two_sided && c <= kCosineRoundoff) return Vec3(0.0f);
     return cosine ? le * std::fabs(c) : le;
 }
 
@@ -154,6 +156,18 @@ Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
 }
 
 namespace {
+
+// True if `ref` lies in front of the light point's tangent plane by more than the rounding error
+// of the two points. A one-sided emitter lights nothing coplanar with it (the other triangle of
+// its own face, say); the cosine's sign there is rounding noise and would let a one-sided light
+// shine from its back.
+bool robustly_in_front(const SurfacePoint& light, const SurfacePoint& ref) {
+    const Vec3 an = glm::abs(light.ng);
+    const float side = glm::dot(light.ng, ref.p - light.p);
+    const float err = glm::dot(an, ref.error + light.error) +
+                      gamma_bound(4) * glm::dot(an, glm::abs(ref.p) + glm::abs(light.p));
+    return side > err;
+}
 
 // Solid-angle pdf of a uniformly chosen point on a surface of `area` seen from `ref`.
 float area_to_solid_angle(float pdf_area, const Vec3& ref, const Vec3& p, const Vec3& ng) {
@@ -274,6 +288,7 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
     Vec3 d = s.point.p - ref.p;
     float len = glm::length(d);
     if (!(pdf > 0.0f) || !std::isfinite(pdf) || !(len > 0.0f)) return std::nullopt;
+    if (!light.two_sided && !robustly_in_front(s.point, ref)) return std::nullopt;
     s.wi = d / len;
     s.le = light_emitted(light, s.point.ng, -s.wi);
     s.pdf = pdf * pmf;

@@ -5,14 +5,14 @@
 
 namespace ptcr {
 
-std::optional<PunctualLight> PunctualLight::from_desc(const LightDesc& d) {
+std::optional<PunctualLight> PunctualLight::from_desc(const LightDesc& d, const Vec3d& render_origin) {
     PunctualLight l;
     l.kind = d.kind;
     Vec3d p = transform_point(d.transform, Vec3d(0.0));
     Vec3d dir = transform_vector(d.transform, Vec3d(0, 0, -1));
     double len = glm::length(dir);
     if (!is_finite(p) || !(len > 0.0) || !std::isfinite(len)) return std::nullopt;
-    l.position = Vec3(p);
+    l.position = Vec3(p - render_origin);
     l.direction = Vec3(dir / len);
     l.intensity = d.color * d.intensity;
     if (!is_finite(l.intensity) || l.intensity.x < 0 || l.intensity.y < 0 || l.intensity.z < 0)

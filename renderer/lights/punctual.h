@@ -23,7 +23,8 @@ struct PunctualLight {
     float angle_scale = 1.0f, angle_offset = 0.0f;  ///< KHR spot terms
 
     /// Bakes a LightDesc; nothing for a degenerate transform or non-finite values.
-    static std::optional<PunctualLight> from_desc(const LightDesc& d);
+    /// The light of `d`, placed at its world position minus `render_origin`.
+    static std::optional<PunctualLight> from_desc(const LightDesc& d, const Vec3d& render_origin = Vec3d(0.0));
     /// KHR_lights_punctual angular attenuation for the cosine between the spot axis and the
     /// direction from the light to the point: saturate(cd * scale + offset)^2.
     float spot_falloff(float cd) const;

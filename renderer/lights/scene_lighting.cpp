@@ -51,7 +51,8 @@ std::future<SkyBake> start_sky_bake(const SceneDesc& desc, const std::optional<V
 
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
-                            Diagnostics& diag, const SceneLighting* previous, std::future<SkyBake>* sky) {
+                            Diagnostics& diag, const SceneLighting* previous, std::future<SkyBake>* sky,
+                            const Vec3d& render_origin) {
     SceneLighting lt;
     const FileLoc loc{desc.name, 0};
     if (!bounds.empty()) {
@@ -145,7 +146,7 @@ SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& ba
 
     // Punctual lights.
     for (size_t i = 0; i < desc.lights.size(); ++i) {
-        auto p = PunctualLight::from_desc(desc.lights[i]);
+        auto p = PunctualLight::from_desc(desc.lights[i], render_origin);
         if (!p) {
             diag.warning(loc, "light '" + desc.lights[i].name + "': non-finite or degenerate transform or " +
                                   "negative intensity, skipped");

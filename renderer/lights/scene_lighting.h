@@ -60,10 +60,11 @@ std::future<SkyBake> start_sky_bake(const SceneDesc& desc, const std::optional<V
 
 /// Bakes the lighting of `desc` for a scene with geometry `bounds`. `background_override`
 /// replaces the background by that constant radiance. Appends lights to `lights`. `sky`: the
-/// table start_sky_bake began for the same arguments (waited for here), if any.
+/// table start_sky_bake began for the same arguments (waited for here), if any. Punctual lights
+/// are placed in render space, `world - render_origin` (renderer/scene/render_origin.h).
 SceneLighting bake_lighting(const SceneDesc& desc, const std::optional<Vec3>& background_override,
                             const Aabb& bounds, std::vector<Light>& lights, EffectSet& effects,
                             Diagnostics& diag, const SceneLighting* previous = nullptr,
-                            std::future<SkyBake>* sky = nullptr);
+                            std::future<SkyBake>* sky = nullptr, const Vec3d& render_origin = Vec3d(0.0));
 
 }  // namespace ptcr

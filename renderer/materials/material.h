@@ -9,6 +9,7 @@
 #include "renderer/scene/effects.h"
 #include "renderer/materials/lobes.h"
 #include "renderer/materials/pbr_bsdf.h"
+#include "renderer/geometry/float_util.h"
 #include "renderer/sampling/sampling.h"
 
 namespace ptcr {
@@ -76,7 +77,10 @@ public:
     }
     Vec3 eval(const Vec3& wo_w, const Vec3& wi_w) const {
         Vec3 wo = frame_.to_local(wo_w), wi = frame_.to_local(wi_w);
-        bool refl_geo = glm::dot(wi_w, ng_) * glm::dot(wo_w, ng_) > 0;
+        const float ci = glm::dot(wi_w, ng_);
+        // Which side of the true surface a grazing wi is on is unknown: nothing goes there.
+        if (std::fabs(ci) <= kCosineRoundoff) return Vec3(0.0f);
+        bool refl_geo = ci * glm::dot(wo_w, ng_) > 0;
         if (refl_geo != (wo.z * wi.z > 0)) return Vec3(0.0f);
         return std::visit([&](const auto& l) { return l.eval(wo, wi); }, lobes_);
     }
@@ -90,8 +94,10 @@ public:
         if (!s) return std::nullopt;
         bool refl_loc = wo.z * s->wi.z > 0;
         s->wi = frame_.from_local(s->wi);
-        bool refl_geo = glm::dot(s->wi, ng_) * glm::dot(wo_w, ng_) > 0;
-        if (refl_geo != refl_loc) s->f = Vec3(0.0f);  // crossed the true surface the wrong way
+        const float ci = glm::dot(s->wi, ng_);
+        bool refl_geo = ci * glm::dot(wo_w, ng_) > 0;
+        // Crossed the true surface the wrong way, or too close to it to tell.
+        if (refl_geo != refl_loc || std::fabs(ci) <= kCosineRoundoff) s->f = Vec3(0.0f);
         return s;
     }
     /// |cos| between wi and the shading normal.

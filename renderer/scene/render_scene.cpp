@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "renderer/lights/area_lights.h"
+#include "renderer/scene/render_origin.h"
 
 namespace ptcr {
 
@@ -41,8 +42,9 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.materials_ = bake_materials(desc, s.textures_.store->size(), loc, diag, s.effects_);
     s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
 
+    if (opt.rebase) s.render_origin_ = choose_render_origin(desc, reuse ? &reuse->render_origin_ : nullptr);
     s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
-                                      opt.flatten_triangles, opt.keep_instanced);
+                                      opt.flatten_triangles, opt.keep_instanced, s.render_origin_);
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
     s.specialize_lobes_ = opt.specialize_lobes;
 
@@ -54,7 +56,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
 
     // Background, sun and punctual lights join the area lights (renderer/lights/scene_lighting.h).
     s.lighting_ = bake_lighting(desc, opt.background_override, s.geometry_.bounds(), s.lights_, s.effects_, diag,
-                                reuse ? &reuse->lighting_ : nullptr, &sky);
+                                reuse ? &reuse->lighting_ : nullptr, &sky, s.render_origin_);
     const LightSelection selection = s.lights_.size() > kMaxTreeLights ? LightSelection::Power : opt.light_selection;
     s.light_sampler_.build(s.lights_, LightShapes{s.emitter_tris_, s.geometry_.spheres(), s.lighting_.punctual},
                            selection);

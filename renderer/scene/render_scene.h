@@ -1,4 +1,5 @@
 #pragma once
+#include <utility>
 // The baked, read-only render scene: a thin aggregate of the parts baked from a SceneDesc, each
 // by its own function that owns its output, shared between threads:
 //   textures      bake_textures            renderer/materials/texture.h
@@ -53,6 +54,9 @@ struct BakeOptions {
     /// An object kept out of the flat geometry (-1: none): the viewer passes its selection, so
     /// that dragging it re-bakes only the top level (the first move takes it out once).
     int32_t keep_instanced = -1;
+    /// Bake a scene far from the world origin around its centre (renderer/scene/render_origin.h);
+    /// false keeps world coordinates, to test float robustness without it.
+    bool rebase = true;
 };
 
 class RenderScene {
@@ -96,7 +100,13 @@ public:
     const EffectSet& effects() const { return effects_; }
     /// The two-level geometry (renderer/geometry/scene_geometry.h).
     const SceneGeometry& geometry() const { return geometry_; }
-    const Aabb& bounds() const { return geometry_.bounds(); }
+    const Aabb& bounds() const { return geometry_.bounds(); }  ///< in render space
+    /// The geometry's bounds in world space (the render origin twice when there is none).
+    std::pair<Vec3d, Vec3d> world_bounds() const {
+        const Aabb& b = bounds();
+        if (b.empty()) return {render_origin_, render_origin_};
+        return {to_world(b.lo), to_world(b.hi)};
+    }
     /// Triangles over all instances (global primitive ids 0..triangle_count()-1), then spheres.
     size_t triangle_count() const { return geometry_.triangle_count(); }
     size_t sphere_count() const { return geometry_.sphere_count(); }
@@ -124,7 +134,14 @@ public:
     using BvhSummary = SceneGeometry::BvhSummary;
     BvhSummary bvh_summary() const { return geometry_.bvh_summary(); }
 
+    /// World position of render space's origin (renderer/scene/render_origin.h): every baked
+    /// position is `world - render_origin()`; (0, 0, 0) for scenes near the world origin.
+    const Vec3d& render_origin() const { return render_origin_; }
+    Vec3 to_render(const Vec3d& world) const { return Vec3(world - render_origin_); }
+    Vec3d to_world(const Vec3& render) const { return Vec3d(render) + render_origin_; }
+
 private:
+    Vec3d render_origin_{0.0};
     BakedTextures textures_;
     std::vector<Material> materials_;
     MediaSet media_;

@@ -17,6 +17,7 @@ RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Cam
       film_(settings.width, settings.height) {
     settings_.tile_size = std::max(1, settings_.tile_size);
     settings_.max_pass_spp = std::max(1u, settings_.max_pass_spp);
+    if (scene_) camera_.set_render_origin(scene_->render_origin());
 }
 
 RenderSession::RenderSession(std::shared_ptr<const RenderScene> scene, const Camera& camera,

@@ -22,16 +22,21 @@ TEST_CASE("Watertightness with 10^6 rays per placement", "[slow][watertight]") {
         o.mesh = s.add_mesh(mesh);
         o.transform = translation_matrix(Vec3d(offset)) * scale_matrix(Vec3d(scale));
         s.add_object(o);
-        Diagnostics d;
-        auto scene = RenderScene::bake(s, {}, d);
-        test::Rng rng(5);
-        int misses = 0;
-        for (int i = 0; i < 1000000; ++i) {
-            Vec3 local = rng.unit_vector() * (0.75f * std::cbrt(rng.uniform()));
-            if (!scene->intersect({offset + scale * local, rng.unit_vector()})) ++misses;
+        for (bool rebase : {false, true}) {  // world coordinates as they are, and render space
+            Diagnostics d;
+            BakeOptions opt;
+            opt.rebase = rebase;
+            auto scene = RenderScene::bake(s, opt, d);
+            test::Rng rng(5);
+            int misses = 0;
+            for (int i = 0; i < 1000000; ++i) {
+                Vec3 local = rng.unit_vector() * (0.75f * std::cbrt(rng.uniform()));
+                const Vec3d world = Vec3d(offset) + double(scale) * Vec3d(local);
+                if (!scene->intersect({scene->to_render(world), rng.unit_vector()})) ++misses;
+            }
+            INFO("scale " << scale << " rebase " << rebase);
+            REQUIRE(misses == 0);
         }
-        INFO("scale " << scale);
-        REQUIRE(misses == 0);
     }
 }
 

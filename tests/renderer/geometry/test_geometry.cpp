@@ -16,6 +16,8 @@ struct Placement {
     Vec3 offset;
 };
 
+// Without rebasing (BakeOptions::rebase), so that world rays test float robustness far from
+// the origin as it is; the rebased path is what test_leaks.cpp renders.
 std::shared_ptr<const RenderScene> bake_object(ShapeKind kind, const MeshDesc* mesh, const Mat4d& xf) {
     SceneDesc s;
     ObjectDesc o;
@@ -24,7 +26,9 @@ std::shared_ptr<const RenderScene> bake_object(ShapeKind kind, const MeshDesc* m
     o.transform = xf;
     s.add_object(o);
     Diagnostics d;
-    return RenderScene::bake(s, {}, d);
+    BakeOptions opt;
+    opt.rebase = false;
+    return RenderScene::bake(s, opt, d);
 }
 
 const Placement kPlacements[] = {

@@ -158,7 +158,7 @@ TEST_CASE("Instances: closed meshes stay watertight and never self-intersect und
             int misses = 0, rehits = 0;
             for (int i = 0; i < 5000; ++i) {
                 Vec3 local = rng.unit_vector() * (0.7f * std::cbrt(rng.uniform()));
-                Ray r{Vec3(transform_point(transforms[ti], Vec3d(local))), rng.unit_vector()};
+                Ray r{sc->to_render(transform_point(transforms[ti], Vec3d(local))), rng.unit_vector()};  // render space
                 auto h = sc->intersect(r);
                 if (!h) { ++misses; continue; }
                 auto h2 = sc->intersect(spawn_ray(h->sp, -r.d));
@@ -228,7 +228,7 @@ TEST_CASE("Emissive instances: light triangles are in world space", "[instances]
         TriangleVerts w = sc->triangle(l.prim);
         CHECK(glm::length(e.p0 - w.p0) < 1e-5f);
         CHECK(glm::length(e.p2 - w.p2) < 1e-5f);
-        CHECK(e.p0.x > 7.0f);  // placed by the transform
+        CHECK(sc->to_world(e.p0).x > 7.0);  // placed by the transform (render space: rebased)
         area += l.area;
         // A ray at the light's centroid hits that light.
         Vec3 c = (e.p0 + e.p1 + e.p2) / 3.0f;

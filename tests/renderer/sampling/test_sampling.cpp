@@ -83,12 +83,16 @@ struct LightFixture {
     std::shared_ptr<const RenderScene> scene;
     explicit LightFixture(ObjectDesc emitter) {
         SceneDesc s;
-        MaterialId m = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(1.0f, 2.0f, 3.0f), false));
+        // Two-sided: a one-sided light returns no sample for points behind it (zero radiance),
+        // which would change the density tested here.
+        MaterialId m = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(1.0f, 2.0f, 3.0f), true));
         emitter.material = m;
         if (emitter.shape == ShapeKind::Mesh) emitter.mesh = s.add_mesh(make_quad_from_corners({-1, 1, -1}, {1, 1, -1}, {0.5f, 2, 1}, {-1, 1.5f, 1}));
         s.add_object(emitter);
         Diagnostics d;
-        scene = RenderScene::bake(s, {}, d);
+        BakeOptions opt;
+        opt.rebase = false;  // the reference points are in world space
+        scene = RenderScene::bake(s, opt, d);
     }
     // Density of sample_light producing direction w from ref (0 if w misses the light). Area
     // sampling may also pick points hidden behind the light's own front side (their shadow

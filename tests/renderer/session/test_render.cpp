@@ -1,4 +1,5 @@
-// Whole-renderer tests on analytic scenes: furnaces, light leaks, determinism, cancellation.
+// Whole-renderer tests on analytic scenes: furnaces, determinism, cancellation (light leaks:
+// test_leaks.cpp).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -126,48 +127,6 @@ TEST_CASE("Furnace: a smooth glass sphere under a uniform environment renders 1"
     // radiance scaling cancels on exit); Russian roulette only adds noise.
     CHECK(mean == Approx(1.0).epsilon(0.01));
     for (float v : s.rgb) CHECK(v < 1.5f);
-}
-
-TEST_CASE("Light leaks: a closed box lit only from outside is exactly black inside", "[render][leak]") {
-    // Offset 1e4 with scale 1e2: far from the origin. (With geometry much smaller than its
-    // distance from the origin, e.g. scale 1 at 1e4, hit points at inner corners can round
-    // onto the adjacent wall's plane; see docs/robustness.md.)
-    const std::pair<double, double> configs[] = {{1.0, 0.0}, {1e-4, 0.0}, {1e4, 0.0}, {1e2, 1e4}, {1e-2, 1.0}};
-    for (auto [scale, offset] : configs) {
-        {
-            SceneDesc s;
-            MaterialId white = s.add_material(diffuse_material("white", Vec3(0.9f), Vec3(0.0f), false));
-            MaterialId light = s.add_material(diffuse_material("light", Vec3(0.5f), Vec3(50.0f), true));
-            Vec3d o(offset, 0, 0);
-            ObjectDesc box;  // closed box of zero-thickness walls
-            box.shape = ShapeKind::Box;
-            box.material = white;
-            box.transform = translation_matrix(o) * scale_matrix(Vec3d(scale));
-            s.add_object(box);
-            // Emitters hugging the outside of the walls, and a bright environment.
-            ObjectDesc lamp;
-            lamp.shape = ShapeKind::Quad;
-            lamp.material = light;
-            lamp.transform = translation_matrix(o + Vec3d(0, 1.0001 * scale, 0)) * scale_matrix(Vec3d(scale));
-            s.add_object(lamp);
-            ObjectDesc ball;
-            ball.shape = ShapeKind::Sphere;
-            ball.material = light;
-            ball.transform = translation_matrix(o + Vec3d(1.3 * scale, 0, 0)) * scale_matrix(Vec3d(0.29 * scale));
-            s.add_object(ball);
-            s.background.color = Vec3(10.0f);
-            CameraDesc cam;
-            cam.position = o + Vec3d(0, 0, 0.5 * scale);
-            cam.target = o + Vec3d(0.3 * scale, 0.4 * scale, -scale);
-            cam.vfov_deg = 120;
-            s.add_camera(cam);
-            FilmSnapshot img = render(s, 24, 24, 16);
-            float maxv = 0.0f;
-            for (float v : img.rgb) maxv = std::max(maxv, v);
-            INFO("scale " << scale << " offset " << offset);
-            REQUIRE(maxv == 0.0f);
-        }
-    }
 }
 
 TEST_CASE("The same seed and spp give bit-identical images for any thread count and pass size", "[render][determinism]") {
