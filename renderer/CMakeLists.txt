@@ -12,6 +12,8 @@ add_library(ptcr_renderer STATIC
   # materials/
   materials/bsdf_tables.cpp
   materials/bsdf_tables_data.cpp
+  materials/dielectric_tables.cpp
+  materials/dielectric_tables_data.cpp
   materials/lobes.cpp
   materials/material_eval.cpp
   materials/pbr_bsdf.cpp
@@ -57,7 +59,7 @@ target_link_libraries(ptcr_renderer
   PUBLIC ptcr_engine OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE ptcr_warnings PkgConfig::STB tinyexr::tinyexr)
 
-# Writes materials/bsdf_tables_data.cpp (scripts/gen-bsdf-tables.sh).
+# Writes materials/bsdf_tables_data.cpp and dielectric_tables_data.cpp (scripts/gen-bsdf-tables.sh).
 add_executable(ptcr_gen_bsdf_tables tools/gen_bsdf_tables.cpp)
 target_link_libraries(ptcr_gen_bsdf_tables PRIVATE ptcr_renderer ptcr_warnings)
 set_target_properties(ptcr_gen_bsdf_tables PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

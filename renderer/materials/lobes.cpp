@@ -1,5 +1,7 @@
 #include "renderer/materials/lobes.h"
 
+#include "renderer/materials/bsdf_tables.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,7 +13,7 @@ Vec3 face_forward_z(const Vec3& v) { return v.z < 0 ? -v : v; }
 
 // ---- DielectricLobe ------------------------------------------------------------------------
 
-Vec3 DielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
+Vec3 DielectricLobe::eval_single(const Vec3& wo, const Vec3& wi) const {
     if (eta == 1.0f || dist.effectively_smooth()) return Vec3(0.0f);
     float co = wo.z, ci = wi.z;
     if (co == 0 || ci == 0) return Vec3(0.0f);
@@ -30,7 +32,7 @@ Vec3 DielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
     return tint * (ft / (etap * etap));  // radiance is compressed into the denser medium
 }
 
-float DielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+float DielectricLobe::pdf_single(const Vec3& wo, const Vec3& wi) const {
     if (eta == 1.0f || dist.effectively_smooth()) return 0.0f;
     float co = wo.z, ci = wi.z;
     if (co == 0 || ci == 0) return 0.0f;
@@ -47,7 +49,7 @@ float DielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
     return dist.d_visible(wo, wm) * dwm_dwi * T;
 }
 
-std::optional<BsdfSample> DielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
+std::optional<BsdfSample> DielectricLobe::sample_single(const Vec3& wo, Vec2 u, float uc) const {
     if (wo.z == 0) return std::nullopt;
     if (eta == 1.0f || dist.effectively_smooth()) {
         float R = fresnel_dielectric(wo.z, eta), T = 1.0f - R;
@@ -82,6 +84,59 @@ std::optional<BsdfSample> DielectricLobe::sample(const Vec3& wo, Vec2 u, float u
     return BsdfSample{wi, tint * (ft / (etap * etap)), p, false, true, etap};
 }
 
+// The multiple-scattering lobe (renderer/materials/dielectric_tables.h).
+float DielectricLobe::g(bool inside, float mu) const {
+    return std::max(0.0f, 1.0f - dielectric_tables().albedo(inside, std::fabs(mu), ms.r, eta));
+}
+
+Vec3 DielectricLobe::eval_ms(const Vec3& wo, const Vec3& wi, float g_o) const {
+    const bool out_o = wo.z > 0, out_i = wi.z > 0;
+    const float gi = g(!out_i, wi.z);
+    if (out_o == out_i) return Vec3((out_o ? ms.refl_out : ms.refl_in) * g_o * gi);
+    return tint * ((out_o ? ms.trans_oi : ms.trans_io) * g_o * gi);
+}
+
+float DielectricLobe::pdf_ms(const Vec3& wo, const Vec3& wi) const {
+    const bool out_o = wo.z > 0;
+    const float p_refl = out_o ? ms.p_refl_out : ms.p_refl_in;
+    return ((wo.z > 0) == (wi.z > 0) ? p_refl : 1.0f - p_refl) * std::fabs(wi.z) * kInvPi;
+}
+
+Vec3 DielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
+    Vec3 f = eval_single(wo, wi);
+    if (has_ms() && wo.z != 0 && wi.z != 0) f += eval_ms(wo, wi, g(wo.z < 0, wo.z));
+    return f;
+}
+
+float DielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+    if (!has_ms() || wo.z == 0 || wi.z == 0) return pdf_single(wo, wi);
+    const float p_ms = g(wo.z < 0, wo.z);
+    return (1.0f - p_ms) * pdf_single(wo, wi) + p_ms * pdf_ms(wo, wi);
+}
+
+std::optional<BsdfSample> DielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
+    if (!has_ms() || wo.z == 0) return sample_single(wo, u, uc);
+    // Choose the lost energy's lobe with its share of the energy, then re-use uc.
+    const float p_ms = g(wo.z < 0, wo.z);
+    Vec3 wi;
+    if (uc < p_ms) {
+        const float uc2 = uc / p_ms;
+        const bool refl = uc2 < (wo.z > 0 ? ms.p_refl_out : ms.p_refl_in);
+        wi = sample_cosine_hemisphere(u);
+        if ((wo.z > 0) != refl) wi.z = -wi.z;
+    } else {
+        auto s = sample_single(wo, u, std::min((uc - p_ms) / (1.0f - p_ms), 0x1.fffffep-1f));
+        if (!s) return std::nullopt;
+        wi = s->wi;
+    }
+    if (wi.z == 0) return std::nullopt;
+    const float p = pdf(wo, wi);
+    if (!(p > 0.0f)) return std::nullopt;
+    const bool transmission = (wo.z > 0) != (wi.z > 0);
+    const float etap = transmission ? (wo.z > 0 ? eta : 1.0f / eta) : 1.0f;
+    return BsdfSample{wi, eval(wo, wi), p, false, transmission, etap};
+}
+
 // ---- ThinDielectricLobe --------------------------------------------------------------------
 
 namespace {
@@ -93,7 +148,7 @@ float slab_reflectance(float cos_o, float eta) {
 }
 }  // namespace
 
-Vec3 ThinDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
+Vec3 ThinDielectricLobe::eval_single(const Vec3& wo, const Vec3& wi) const {
     if (dist.effectively_smooth() || wo.z == 0 || wi.z == 0) return Vec3(0.0f);
     bool refl = wo.z * wi.z > 0;
     Vec3 w_o = face_forward_z(wo);
@@ -104,7 +159,7 @@ Vec3 ThinDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
     return refl ? Vec3(f * R) : tint * (f * (1.0f - R));
 }
 
-float ThinDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+float ThinDielectricLobe::pdf_single(const Vec3& wo, const Vec3& wi) const {
     if (dist.effectively_smooth() || wo.z == 0 || wi.z == 0) return 0.0f;
     bool refl = wo.z * wi.z > 0;
     Vec3 w_o = face_forward_z(wo);
@@ -115,7 +170,7 @@ float ThinDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
     return p * (refl ? R : 1.0f - R);
 }
 
-std::optional<BsdfSample> ThinDielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
+std::optional<BsdfSample> ThinDielectricLobe::sample_single(const Vec3& wo, Vec2 u, float uc) const {
     if (wo.z == 0) return std::nullopt;
     const float s = wo.z < 0 ? -1.0f : 1.0f;
     Vec3 w_o = s * wo;
@@ -133,6 +188,60 @@ std::optional<BsdfSample> ThinDielectricLobe::sample(const Vec3& wo, Vec2 u, flo
     if (uc < R) return BsdfSample{s * wr, Vec3(f * R), p * R, false, false, 1.0f};
     Vec3 wt(wr.x, wr.y, -wr.z);
     return BsdfSample{s * wt, tint * (f * (1.0f - R)), p * (1.0f - R), false, true, 1.0f};
+}
+
+void ThinDielectricLobe::set_energy_compensation(float r) {
+    if (dist.effectively_smooth()) return;
+    const BsdfTables& t = bsdf_tables();
+    const float e_avg = t.ggx_avg_a(r) + t.ggx_avg_b(r);
+    if (!(e_avg < 1.0f - 1e-5f)) return;
+    ms_on = true;
+    ms_r = r;
+    ms_scale = 1.0f / (kPi * (1.0f - e_avg));
+    // Cosine-weighted average of the slab reflectance (8-point midpoint rule in mu^2).
+    float refl = 0.0f;
+    for (int i = 0; i < 8; ++i) refl += slab_reflectance(std::sqrt((static_cast<float>(i) + 0.5f) / 8.0f), eta);
+    ms_refl = refl / 8.0f;
+}
+
+float ThinDielectricLobe::g(float mu) const {
+    mu = std::fabs(mu);
+    const BsdfTables& t = bsdf_tables();
+    return std::max(0.0f, 1.0f - t.ggx_a(mu, ms_r) - t.ggx_b(mu, ms_r));
+}
+
+Vec3 ThinDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
+    Vec3 f = eval_single(wo, wi);
+    if (ms_on && wo.z != 0 && wi.z != 0) {
+        const float m = ms_scale * g(wo.z) * g(wi.z);
+        f += wo.z * wi.z > 0 ? Vec3(m * ms_refl) : tint * (m * (1.0f - ms_refl));
+    }
+    return f;
+}
+
+float ThinDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+    if (!ms_on || wo.z == 0 || wi.z == 0) return pdf_single(wo, wi);
+    const float p_ms = g(wo.z);
+    const float side = wo.z * wi.z > 0 ? ms_refl : 1.0f - ms_refl;
+    return (1.0f - p_ms) * pdf_single(wo, wi) + p_ms * side * std::fabs(wi.z) * kInvPi;
+}
+
+std::optional<BsdfSample> ThinDielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
+    if (!ms_on || wo.z == 0) return sample_single(wo, u, uc);
+    const float p_ms = g(wo.z);
+    Vec3 wi;
+    if (uc < p_ms) {
+        wi = sample_cosine_hemisphere(u);
+        if ((uc / p_ms < ms_refl) != (wo.z > 0)) wi.z = -wi.z;
+    } else {
+        auto s = sample_single(wo, u, std::min((uc - p_ms) / (1.0f - p_ms), 0x1.fffffep-1f));
+        if (!s) return std::nullopt;
+        wi = s->wi;
+    }
+    if (wi.z == 0) return std::nullopt;
+    const float p = pdf(wo, wi);
+    if (!(p > 0.0f)) return std::nullopt;
+    return BsdfSample{wi, eval(wo, wi), p, false, wo.z * wi.z < 0, 1.0f};
 }
 
 // ---- Sheen -----------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "engine/math.h"
+#include "renderer/materials/dielectric_tables.h"
 #include "renderer/materials/microfacet.h"
 #include "renderer/sampling/sampling.h"
 
@@ -89,28 +90,58 @@ private:
 /// A dielectric interface with exact Fresnel reflection and refraction (pbrt-v4's
 /// DielectricBxDF): smooth or GGX-rough, total internal reflection included. `eta` is the
 /// interior IOR over the exterior's; wo.z < 0 means wo is inside. `tint` multiplies
-/// transmission at each crossing.
+/// transmission at each crossing. `ms` (renderer/materials/dielectric_tables.h), when on, adds
+/// the multiple-scattering lobe that gives a rough interface back the energy single
+/// scattering loses; it is sampled with the probability of that lost energy.
 struct DielectricLobe {
     GgxDistribution dist;
     float eta;
     Vec3 tint{1.0f};
+    DielectricMs ms{};
 
     Vec3 eval(const Vec3& wo, const Vec3& wi) const;
     float pdf(const Vec3& wo, const Vec3& wi) const;
     std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u, float uc) const;
+
+    /// The lobe is on for rough interfaces only (smooth ones lose nothing and are a delta).
+    bool has_ms() const { return ms.on && eta != 1.0f && !dist.effectively_smooth(); }
+
+private:
+    Vec3 eval_single(const Vec3& wo, const Vec3& wi) const;
+    float pdf_single(const Vec3& wo, const Vec3& wi) const;
+    std::optional<BsdfSample> sample_single(const Vec3& wo, Vec2 u, float uc) const;
+    /// The multiple-scattering lobe's value and its own (normalized) density at wi; `g_o` is
+    /// 1 - E(wo), its share of the energy.
+    Vec3 eval_ms(const Vec3& wo, const Vec3& wi, float g_o) const;
+    float pdf_ms(const Vec3& wo, const Vec3& wi) const;
+    float g(bool inside, float mu) const;
 };
 
 /// A thin dielectric slab (glTF thin-walled transmission): light reflects with the slab's
 /// total reflectance or passes straight through (no bending). Rough slabs blur both with GGX:
 /// transmission mirrors the reflection lobe through the surface plane.
+/// With `ms_on` (set_energy_compensation) a multiple-scattering lobe gives back what single
+/// scattering loses, 1 - E(mu) with E the GGX albedo at F = 1 (both sides alike, so it is
+/// symmetric and reciprocal): diffuse in shape, reflected with the slab's average reflectance
+/// `ms_refl` and transmitted (tinted) otherwise.
 struct ThinDielectricLobe {
     GgxDistribution dist;
     float eta;
     Vec3 tint{1.0f};
+    bool ms_on = false;
+    float ms_r = 0.0f, ms_scale = 0.0f, ms_refl = 0.0f;
 
+    /// Turns the multiple-scattering lobe on for perceptual roughness r (from the BSDF tables).
+    void set_energy_compensation(float r);
     Vec3 eval(const Vec3& wo, const Vec3& wi) const;
     float pdf(const Vec3& wo, const Vec3& wi) const;
     std::optional<BsdfSample> sample(const Vec3& wo, Vec2 u, float uc) const;
+
+private:
+    Vec3 eval_single(const Vec3& wo, const Vec3& wi) const;
+    float pdf_single(const Vec3& wo, const Vec3& wi) const;
+    std::optional<BsdfSample> sample_single(const Vec3& wo, Vec2 u, float uc) const;
+    float g(float mu) const;  ///< 1 - E(|mu|)
 };
 
 /// Charlie sheen (Estevez and Kulla 2017) with the glTF sample viewer's visibility term;

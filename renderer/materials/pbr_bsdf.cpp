@@ -31,6 +31,10 @@ PbrBsdfT<kLayers>::PbrBsdfT(const PbrParams& params)
       thin_{GgxDistribution(p_.roughness * p_.roughness), p_.ior, p_.base_color},
       sheen_{p_.sheen_color, p_.sheen_roughness} {
     const PbrParams& p = p_;
+    if (kLayers && p.transmission > 0.0f) {  // energy compensation of rough transmission
+        if (p.thin_walled) thin_.set_energy_compensation(p.roughness);
+        else glass_.ms = dielectric_tables().ms_lobe(p.roughness, p.ior);
+    }
     const BsdfTables& t = bsdf_tables();
     const float r = p.roughness;
     spec_f0_ = glm::min(Vec3(f0_from_ior(p.ior)) * p.specular_color, Vec3(1.0f)) * p.specular;

@@ -257,8 +257,10 @@ TEST_CASE("Furnace: rough white metal with compensation keeps 0.95..1 at every r
     }
 }
 
-TEST_CASE("Furnace: smooth and rough glass, thin slabs; nothing exceeds 1", "[furnace][bsdf]") {
-    for (float r : {0.0f, 0.3f, 0.8f}) {
+TEST_CASE("Furnace: smooth and rough glass, thin slabs keep 0.97..1 at every roughness", "[furnace][bsdf]") {
+    // With the multiple-scattering lobes (renderer/materials/dielectric_tables.h); without them
+    // a thick interface at roughness 1 kept 0.45 from inside and a thin slab 0.5.
+    for (float r : {0.0f, 0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f}) {
         for (bool thin : {false, true}) {
             PbrParams p;
             p.base_color = Vec3(1.0f);
@@ -274,10 +276,28 @@ TEST_CASE("Furnace: smooth and rough glass, thin slabs; nothing exceeds 1", "[fu
                 INFO("glass r " << r << (thin ? " thin" : " thick") << " cos " << ct << " albedo " << e);
                 CHECK(e <= 1.01);
                 if (r == 0.0f) CHECK(e == Approx(1.0).epsilon(2e-3));  // R + T = 1 exactly
-                else CHECK(e > 0.5);  // rough dielectrics lose multiply scattered light (no compensation yet)
+                else CHECK(e >= 0.97);
             }
         }
     }
+    // Other indices of refraction, below 1 too (an air bubble in water: the sides swap).
+    for (float ior : {1.1f, 1.33f, 2.0f, 2.9f, 0.75f})
+        for (float r : {0.3f, 0.7f, 1.0f}) {
+            PbrParams p;
+            p.base_color = Vec3(1.0f);
+            p.transmission = 1.0f;
+            p.ior = ior;
+            p.roughness = r;
+            PbrBsdf b(p);
+            for (float ct : {0.8f, 0.3f, -0.8f, -0.3f}) {
+                Vec3 wo = wo_at(std::fabs(ct));
+                if (ct < 0) wo.z = -wo.z;
+                double e = albedo(b, wo, 100000, 6);
+                INFO("glass ior " << ior << " r " << r << " cos " << ct << " albedo " << e);
+                CHECK(e >= 0.97);
+                CHECK(e <= 1.01);
+            }
+        }
     // Every test material, at many angles: never above 1 beyond noise.
     for (const Case& c : rough_cases()) {
         PbrParams p = c.p;

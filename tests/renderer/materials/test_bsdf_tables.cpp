@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "renderer/materials/bsdf_tables.h"
+#include "renderer/materials/dielectric_tables.h"
 
 using namespace ptcr;
 
@@ -32,4 +33,20 @@ TEST_CASE("The shipped BSDF tables match the quadrature", "[bsdf][tables]") {
     // Not all zero (a placeholder file would pass the lookups above only by accident).
     CHECK(shipped.a[kBsdfTableSize - 1][0] > 0.9f);
     CHECK(shipped.sheen[kBsdfTableSize / 2][kBsdfTableSize / 2] > 0.0f);
+}
+
+TEST_CASE("The shipped dielectric tables match the quadrature", "[bsdf][tables]") {
+    const DielectricTableData fresh = DielectricTables::compute();
+    const DielectricTableData& shipped = dielectric_tables().data();
+    constexpr int N = kDielectricTableSize;
+    CHECK(max_diff(&fresh.e_out[0][0][0], &shipped.e_out[0][0][0], N * N * N) < 1e-6);
+    CHECK(max_diff(&fresh.e_in[0][0][0], &shipped.e_in[0][0][0], N * N * N) < 1e-6);
+    CHECK(max_diff(&fresh.avg_e_out[0][0], &shipped.avg_e_out[0][0], N * N) < 1e-6);
+    CHECK(max_diff(&fresh.avg_e_in[0][0], &shipped.avg_e_in[0][0], N * N) < 1e-6);
+    CHECK(max_diff(&fresh.avg_t_out[0][0], &shipped.avg_t_out[0][0], N * N) < 1e-6);
+    // Smooth interfaces keep everything; rough ones lose most from inside (rough total
+    // internal reflection), which is what the compensation gives back.
+    CHECK(shipped.e_out[8][0][8] == 1.0f);
+    CHECK(shipped.e_in[8][N - 1][N - 1] < 0.6f);
+    CHECK(shipped.e_out[8][N - 1][N - 1] > shipped.e_in[8][N - 1][N - 1]);
 }

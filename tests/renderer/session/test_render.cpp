@@ -129,6 +129,36 @@ TEST_CASE("Furnace: a smooth glass sphere under a uniform environment renders 1"
     for (float v : s.rgb) CHECK(v < 1.5f);
 }
 
+TEST_CASE("Furnace: rough glass spheres, thick and thin, render 0.97..1 at every roughness", "[render][furnace]") {
+    // The case: a glass sphere under a white world, 256 bounces, no roulette. Before
+    // the multiple-scattering lobes the centre kept 0.14 (thin) and 0.38 (thick) at roughness 1.
+    for (bool thin : {true, false})
+        for (float r : {0.25f, 0.5f, 0.75f, 1.0f}) {
+            SceneDesc desc = make_furnace_scene(1.0f);
+            MaterialDesc glass;
+            glass.name = "glass";
+            glass.base_color = Vec3(1.0f);
+            glass.transmission = 1.0f;
+            glass.thickness = thin ? 0.0f : 1.0f;
+            glass.roughness = r;
+            glass.ior = 1.5f;
+            desc.materials[0] = glass;
+            RenderSettings rs;
+            rs.width = rs.height = 16;
+            rs.spp = 128;
+            rs.integrator.max_bounces = 256;
+            rs.integrator.roulette_depth = -1;
+            FilmSnapshot s = test::render_film(test::bake_clean(desc), desc.cameras.at(0), rs);
+            double sum = 0;
+            int n = 0;
+            for (int y = 5; y < 11; ++y)
+                for (int x = 5; x < 11; ++x, ++n) sum += double(luminance(s.pixel(x, y)));
+            INFO((thin ? "thin" : "thick") << " roughness " << r << " centre " << sum / n);
+            CHECK(sum / n >= 0.97);
+            CHECK(sum / n <= 1.03);
+        }
+}
+
 TEST_CASE("The same seed and spp give bit-identical images for any thread count and pass size", "[render][determinism]") {
     SceneDesc desc = make_cornell_box();
     FilmSnapshot a = render(desc, 40, 30, 8, 1);
