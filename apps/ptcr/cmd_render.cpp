@@ -66,6 +66,10 @@ void add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("--roulette-depth", o.roulette_depth,
                     "Scattering events before Russian roulette may end a path (default: the scene's, else 5; "
                     "-1: no roulette, paths end at --max-bounces)");
+    cmd->add_option("--clamp-direct", o.clamp_direct,
+                    "Biased firefly clamp: scale each direct-light contribution down to at most this (0: off, the default)");
+    cmd->add_option("--clamp-indirect", o.clamp_indirect,
+                    "Biased firefly clamp for light that bounced twice or more (0: off, the default)");
     cmd->add_option("--sampler", o.sampler, "Sampler: sobol (Owen-scrambled, the default) or independent; default: the scene's")
         ->check(CLI::IsMember({"independent", "sobol"}));
     cmd->add_option("--debug-view", o.debug_view,
@@ -127,6 +131,8 @@ Failure check_numbers(const RenderOptions& o) {
     if (o.roulette_depth < -2 || o.roulette_depth > 100000)
         return "--roulette-depth must be -1 (off) or between 0 and 100000";
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 100) return "--exposure must be between -100 and 100 EV";
+    for (float c : {o.clamp_direct, o.clamp_indirect})
+        if (!(c >= 0.0f) || !std::isfinite(c)) return "--clamp-direct and --clamp-indirect must be 0 (off) or a positive radiance";
     return std::nullopt;
 }
 
@@ -158,6 +164,8 @@ RenderSettings render_settings(const RenderOptions& o, const SceneDesc& desc, in
     rs.threads = o.threads;
     rs.integrator.max_bounces = o.max_bounces >= 0 ? o.max_bounces : desc.settings.max_bounces;
     rs.integrator.roulette_depth = o.roulette_depth >= -1 ? o.roulette_depth : desc.settings.roulette_depth;
+    rs.integrator.clamp_direct = o.clamp_direct;
+    rs.integrator.clamp_indirect = o.clamp_indirect;
     static const std::pair<const char*, DebugView> kViews[] = {
         {"normals", DebugView::ShadingNormal}, {"uv", DebugView::Uv}, {"front-back", DebugView::FrontBack},
         {"depth", DebugView::Depth}, {"bvh-cost", DebugView::BvhCost}, {"wireframe", DebugView::Wireframe},
@@ -228,6 +236,8 @@ Failure write_stats(const RenderOptions& o, const std::string& output, const Ren
     j["threads"] = rs.threads > 0 ? rs.threads : static_cast<int>(std::thread::hardware_concurrency());
     j["max_bounces"] = rs.integrator.max_bounces;
     j["roulette_depth"] = rs.integrator.roulette_depth;
+    j["clamp_direct"] = rs.integrator.clamp_direct;
+    j["clamp_indirect"] = rs.integrator.clamp_indirect;
     j["triangles"] = scene.triangle_count();
     j["spheres"] = scene.sphere_count();
     j["lights"] = scene.lights().size();

@@ -26,6 +26,7 @@ struct RenderOptions {
     int threads = 0;
     int max_bounces = -1;
     int roulette_depth = -2;  ///< -2 = not given, -1 = off
+    float clamp_direct = 0.0f, clamp_indirect = 0.0f;  ///< 0 = off
     std::string camera;
     std::string background;
     std::string stats;

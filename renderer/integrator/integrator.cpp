@@ -101,11 +101,17 @@ struct PathState {
     int depth = 0;           // scattering events so far: surface bounces and scatterings in media
     int pass_through = 0;
     int only_bounce = -1;    // the Bounce debug view keeps only light that scattered this often
+    float clamp_direct = kInfinity, clamp_indirect = kInfinity;  // IntegratorSettings' clamps
 
-    PathState(const Ray& camera_ray, const MediumStack& camera_media, int only)
-        : ray(camera_ray), media(camera_media), only_bounce(only) {}
+    PathState(const Ray& camera_ray, const MediumStack& camera_media, int only, const IntegratorSettings& s)
+        : ray(camera_ray), media(camera_media), only_bounce(only),
+          clamp_direct(s.clamp_direct > 0.0f ? s.clamp_direct : kInfinity),
+          clamp_indirect(s.clamp_indirect > 0.0f ? s.clamp_indirect : kInfinity) {}
     void add(const Vec3& c, int bounces) {
-        if (only_bounce < 0 || bounces == only_bounce) L += c;
+        if (only_bounce >= 0 && bounces != only_bounce) return;
+        const float limit = bounces <= 0 ? kInfinity : bounces == 1 ? clamp_direct : clamp_indirect;
+        const float m = max_component(c);
+        L += m > limit ? c * (limit / m) : c;
     }
     // Russian roulette once the path has `min_depth` scattering events (on throughput without
     // the eta scale, so paths inside glass are not killed for carrying compressed radiance),
@@ -254,7 +260,8 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler, TraceCount
                              AovSample* guide) const {
     constexpr uint32_t kDimsPerVertex = kMedia ? 10 : 8;
     // Starts inside the closed objects the camera is in.
-    PathState p(camera_ray, camera_media_, settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1);
+    PathState p(camera_ray, camera_media_, settings_.debug_view == DebugView::Bounce ? settings_.debug_bounce : -1,
+                settings_);
     const bool have_lights = !scene_.light_sampler().empty();
     const LightStrategy strategy = settings_.light_strategy;
 

@@ -43,6 +43,11 @@ struct IntegratorSettings {
     LightStrategy light_strategy = LightStrategy::Mis;
     DebugView debug_view = DebugView::Beauty;
     int debug_bounce = 1;
+    /// Firefly clamps (biased; 0 = off, the default): each contribution of light that arrived
+    /// after exactly one scattering event (direct light) or after more (indirect) is scaled so
+    /// that its largest channel is at most this. Light seen directly is never clamped.
+    float clamp_direct = 0.0f;
+    float clamp_indirect = 0.0f;
     /// Use the kernel that handles every effect even when the scene lacks some (to measure
     /// what specialization saves; bench/kernel_bench.cpp).
     bool all_effects_kernel = false;

@@ -38,6 +38,16 @@ void sampling_section(ViewState& view) {
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Scattering events before Russian roulette may end a path (unbiased either way).\n"
                           "Off: paths end only at the bounce limit.");
+    ImGui::SliderFloat("Clamp direct", &rs.integrator.clamp_direct, 0.0f, 100.0f,
+                       rs.integrator.clamp_direct > 0.0f ? "%.2f (biased)" : "off", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Biased firefly control: no direct-light contribution brighter than this.\n"
+                          "0: off (the default; the image then converges to the true one).");
+    ImGui::SliderFloat("Clamp indirect", &rs.integrator.clamp_indirect, 0.0f, 100.0f,
+                       rs.integrator.clamp_indirect > 0.0f ? "%.2f (biased)" : "off", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Biased firefly control: no contribution of light that bounced twice or more\n"
+                          "brighter than this. 0: off (the default).");
     int sampler = static_cast<int>(rs.integrator.sampler);
     if (ImGui::Combo("Sampler", &sampler, kSamplers, IM_ARRAYSIZE(kSamplers)))
         rs.integrator.sampler = static_cast<SamplerKind>(sampler);

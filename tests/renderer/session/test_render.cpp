@@ -159,6 +159,54 @@ TEST_CASE("Furnace: rough glass spheres, thick and thin, render 0.97..1 at every
         }
 }
 
+TEST_CASE("Firefly clamps bound direct and indirect contributions and are off by default", "[render][clamp]") {
+    SceneDesc desc = make_cornell_box();
+    auto scene = test::bake_clean(desc);
+    RenderSettings rs;
+    rs.width = rs.height = 24;
+    rs.spp = 16;
+    rs.integrator.sampler = SamplerKind::Independent;
+    auto film = [&](float direct, float indirect, int bounces) {
+        RenderSettings r = rs;
+        r.integrator.clamp_direct = direct;
+        r.integrator.clamp_indirect = indirect;
+        r.integrator.max_bounces = bounces;
+        return test::render_film(scene, desc.cameras.at(0), r);
+    };
+    const FilmSnapshot off = film(0.0f, 0.0f, 8);
+    // A clamp above every contribution changes nothing, bit for bit.
+    CHECK(film(1e30f, 1e30f, 8).rgb == off.rgb);
+    // Direct light only, clamped at 0.02: every pixel that does not see the lamp itself stays
+    // at or below twice that (each sample adds two clamped contributions: the light sample and
+    // the BSDF sample that hits the lamp); the lamp seen directly is never clamped.
+    const FilmSnapshot d = film(0.02f, 0.0f, 1);
+    const FilmSnapshot d_off = film(0.0f, 0.0f, 1);
+    const FilmSnapshot emitters = film(0.02f, 0.02f, 0);  // only what the camera sees glowing
+    int bright = 0, lamp = 0;
+    for (size_t i = 0; i < d.rgb.size(); ++i) {
+        if (emitters.rgb[i] > 0.0f) {
+            ++lamp;
+            CHECK(d.rgb[i] >= emitters.rgb[i]);
+            continue;
+        }
+        CHECK(d.rgb[i] <= 0.04f * 1.0001f);
+        if (d_off.rgb[i] > 0.04f) ++bright;
+    }
+    CHECK(lamp > 0);
+    CHECK(bright > 100);  // the clamp had something to do
+    // Indirect only: direct light is untouched, so the clamped image keeps at least the
+    // one-bounce image and loses energy against the unclamped one.
+    const FilmSnapshot ind = film(0.0f, 0.001f, 8);
+    double sum_ind = 0, sum_off = 0, sum_direct = 0;
+    for (size_t i = 0; i < ind.rgb.size(); ++i) {
+        sum_ind += double(ind.rgb[i]);
+        sum_off += double(off.rgb[i]);
+        sum_direct += double(d_off.rgb[i]);
+    }
+    CHECK(sum_ind < sum_off);
+    CHECK(sum_ind > 0.9 * sum_direct);
+}
+
 TEST_CASE("The same seed and spp give bit-identical images for any thread count and pass size", "[render][determinism]") {
     SceneDesc desc = make_cornell_box();
     FilmSnapshot a = render(desc, 40, 30, 8, 1);
