@@ -19,6 +19,7 @@ add_executable(ptcr_tests
   renderer/session/test_denoise.cpp
   renderer/session/test_render.cpp
   renderer/session/test_leaks.cpp
+  renderer/session/test_furnace.cpp
   renderer/image/test_image_io.cpp
   engine/test_scene.cpp
   engine/test_builtin_assets.cpp
