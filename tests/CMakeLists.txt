@@ -34,7 +34,8 @@ catch_discover_tests(ptcr_tests PROPERTIES LABELS "unit")
 # builds ptcr_X_tests from the files in ptcr_X_sources.
 set(ptcr_texture_sources
   renderer/materials/test_texture.cpp
-  renderer/materials/test_texture_loading.cpp)
+  renderer/materials/test_texture_loading.cpp
+  renderer/materials/test_material_eval.cpp)
 set(ptcr_gltf_sources
   engine/loaders/test_gltf.cpp
   engine/loaders/test_gltf_materials.cpp

@@ -78,7 +78,7 @@ AovSample first_surface(const RenderScene& scene, const Ray& camera_ray, Sampler
         out.normal = ns;
         out.albedo = bsdf_albedo(mp);
         if (mp.unlit) return out;
-        Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided);
+        Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided, mp.coat_ns);
         if (!bsdf.is_specular() || chain == kMaxSpecularChain) return out;
         float uc = sampler.get1d();
         auto bs = bsdf.sample(wo, sampler.get2d(), uc);

@@ -308,7 +308,7 @@ Vec3 PathIntegrator::li_impl(const Ray& camera_ray, Sampler& sampler, TraceCount
         if (mat.is_emissive()) surface_emission(scene_, strategy, p, *si, mat, mp.emission, wo);
         if (p.depth >= settings_.max_bounces) break;
 
-        Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided);
+        Bsdf bsdf(std::move(mp.bsdf), mp.ns, si->sp.ng, wo, mp.two_sided, mp.coat_ns);
         if (guide && !bsdf.is_specular()) guide = nullptr;  // found: later vertices leave it
         float u_choose = sampler.get1d();
         Vec2 u_light = sampler.get2d();

@@ -69,11 +69,18 @@ using BsdfVariant = std::variant<DiffuseBsdf, PbrBaseBsdf, PbrBsdf>;
 /// wo's geometric side and only transmits when it is not, so shading normals never leak light.
 class Bsdf {
 public:
-    Bsdf(BsdfVariant lobes, const Vec3& ns, const Vec3& ng, const Vec3& wo_world, bool two_sided)
+    /// `coat_ns`: the clear coat's own shading normal in world space ((0, 0, 0): the same as ns).
+    Bsdf(BsdfVariant lobes, const Vec3& ns, const Vec3& ng, const Vec3& wo_world, bool two_sided,
+         const Vec3& coat_ns = Vec3(0.0f))
         : lobes_(std::move(lobes)), ng_(ng) {
         if (two_sided && glm::dot(wo_world, ng_) < 0) ng_ = -ng_;
         Vec3 n = glm::dot(ns, ng_) < 0 ? -ns : ns;
         frame_ = Frame::from_z(n);
+        if (coat_ns != Vec3(0.0f))
+            if (auto* pbr = std::get_if<PbrBsdf>(&lobes_)) {
+                Vec3 c = frame_.to_local(coat_ns);
+                pbr->set_coat_normal(c.z < 0 ? -c : c);  // on the side of the shading normal
+            }
     }
     Vec3 eval(const Vec3& wo_w, const Vec3& wi_w) const {
         Vec3 wo = frame_.to_local(wo_w), wi = frame_.to_local(wi_w);

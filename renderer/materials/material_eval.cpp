@@ -2,6 +2,7 @@
 // a material at a hit (textures, vertex colour, normal map, alpha) into a BSDF.
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "engine/material_slots.h"
 #include "renderer/materials/material.h"
@@ -55,7 +56,8 @@ Material bake_material(const MaterialDesc& in, size_t n_textures, const FileLoc&
         textured |= t.present();
     });
     if (textured) effects.add(Effect::Textures);
-    if (m.normal_texture.present()) effects.add(Effect::NormalMaps);
+    if (m.normal_texture.present() || (m.clearcoat > 0.0f && m.clearcoat_normal_texture.present()))
+        effects.add(Effect::NormalMaps);
     if (m.alpha_mode != AlphaMode::Opaque && (m.alpha < 1.0f || m.base_color_texture.present())) {
         bm.has_alpha = true;
         effects.add(Effect::Alpha);
@@ -108,22 +110,24 @@ MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
         mp.emission = base;
         return mp;
     }
-    // Normal map in the tangent frame (T, B = (N x T) w, N).
-    if (d.normal_texture.present() && si.tangent.w != 0.0f) {
-        Vec3 n = si.ns;
+    // Normal maps in the tangent frame (T, B = (N x T) w, N), perturbing the mesh's shading normal.
+    auto mapped_normal = [&](const TextureSlot& slot) -> std::optional<Vec3> {
+        if (!slot.present() || si.tangent.w == 0.0f) return std::nullopt;
+        const Vec3 n = si.ns;
         Vec3 t = Vec3(si.tangent) - n * glm::dot(n, Vec3(si.tangent));
-        float tl = glm::length(t);
-        if (tl > 1e-12f && std::isfinite(tl)) {
-            t /= tl;
-            Vec3 b = glm::cross(n, t) * si.tangent.w;
-            Vec3 c = Vec3(tex(d.normal_texture, false)) * 2.0f - Vec3(1.0f);
-            c.x *= d.normal_texture.scale;
-            c.y *= d.normal_texture.scale;
-            Vec3 nm = c.x * t + c.y * b + c.z * n;
-            float nl = glm::length(nm);
-            if (nl > 1e-12f && std::isfinite(nl)) mp.ns = nm / nl;
-        }
-    }
+        const float tl = glm::length(t);
+        if (!(tl > 1e-12f) || !std::isfinite(tl)) return std::nullopt;
+        t /= tl;
+        const Vec3 b = glm::cross(n, t) * si.tangent.w;
+        Vec3 c = Vec3(tex(slot, false)) * 2.0f - Vec3(1.0f);
+        c.x *= slot.scale;
+        c.y *= slot.scale;
+        const Vec3 nm = c.x * t + c.y * b + c.z * n;
+        const float nl = glm::length(nm);
+        if (!(nl > 1e-12f) || !std::isfinite(nl)) return std::nullopt;
+        return nm / nl;
+    };
+    if (auto n = mapped_normal(d.normal_texture)) mp.ns = *n;
     PbrParams p;
     p.base_color = glm::clamp(base, Vec3(0.0f), Vec3(1.0f));
     Vec4 mr = tex(d.metallic_roughness_texture, false);
@@ -139,6 +143,12 @@ MaterialPoint RenderScene::eval_material(const SurfaceInteraction& si) const {
     p.clearcoat_roughness = glm::clamp(d.clearcoat_roughness * tex(d.clearcoat_roughness_texture, false).y, 0.0f, 1.0f);
     p.sheen_color = glm::clamp(d.sheen_color * Vec3(tex(d.sheen_color_texture, true)), Vec3(0.0f), Vec3(1.0f));
     p.sheen_roughness = glm::clamp(d.sheen_roughness * tex(d.sheen_roughness_texture, false).w, 0.0f, 1.0f);
+    // KHR_materials_clearcoat: the coat has its own normal map, and without one it is not
+    // normal-mapped even when the base is.
+    if (p.clearcoat > 0.0f) {
+        if (auto n = mapped_normal(d.clearcoat_normal_texture)) mp.coat_ns = *n;
+        else if (mp.ns != si.ns) mp.coat_ns = si.ns;
+    }
     mp.two_sided = !(p.transmission > 0.0f && !p.thin_walled);
     if (specialize_lobes_ && base_lobes_only(p)) mp.bsdf = PbrBaseBsdf(p);
     else mp.bsdf = PbrBsdf(p);

@@ -64,6 +64,18 @@ PbrBsdfT<kLayers>::PbrBsdfT(const PbrParams& params)
 }
 
 template <bool kLayers>
+void PbrBsdfT<kLayers>::set_coat_normal(const Vec3& n) {
+    if (!kLayers || !(p_.clearcoat > 0.0f)) return;
+    const float len = glm::length(n);
+    if (!(len > 0.0f) || !std::isfinite(len)) return;
+    const Vec3 z = n / len;
+    if (z.z >= 1.0f - 1e-7f) return;  // the shading normal itself
+    coat_frame_ = Frame::from_z(z);
+    coat_tilted_ = true;
+    wo_ = WoTerms{};
+}
+
+template <bool kLayers>
 float PbrBsdfT<kLayers>::sheen_scale(float mu) const {
     if constexpr (!kLayers) return 1.0f;
     if (p_.sheen_color == Vec3(0.0f)) return 1.0f;
@@ -117,7 +129,7 @@ void PbrBsdfT<kLayers>::lobe_probs(const Vec3& wo, float pr[kNumLobes], Vec3& e_
     }
     float e_cc = 0.0f, s_cc = 1.0f;
     if (kLayers && p_.clearcoat > 0.0f) {
-        e_cc = p_.clearcoat * lum(t.ggx_albedo(mu, p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f)));
+        e_cc = p_.clearcoat * lum(t.ggx_albedo(coat_mu(wo), p_.clearcoat_roughness, Vec3(0.04f), Vec3(1.0f)));
         s_cc = 1.0f - e_cc;
     }
     const float sb = std::max(0.0f, s_sh) * std::max(0.0f, s_cc);
@@ -159,8 +171,9 @@ Vec3 PbrBsdfT<kLayers>::eval(const Vec3& wo, const Vec3& wi) const {
     if (kLayers && trans_w_ > 0) base += trans_w_ * (p_.thin_walled ? thin_.eval(wo, wi) : glass_.eval(wo, wi));
     Vec3 f = base;
     if (kLayers && (p_.clearcoat > 0.0f || p_.sheen_color != Vec3(0.0f))) {
-        f *= layer_scale(mo) * layer_scale(mi);
-        if (refl && p_.clearcoat > 0.0f) f += sheen_scale(mo) * sheen_scale(mi) * p_.clearcoat * coat_.eval(wo, wi);
+        f *= layer_scale(wo) * layer_scale(wi);
+        if (refl && p_.clearcoat > 0.0f)
+            f += sheen_scale(mo) * sheen_scale(mi) * p_.clearcoat * coat_.eval(to_coat(wo), to_coat(wi));
         if (refl && p_.sheen_color != Vec3(0.0f)) f += sheen_.eval(wo, wi);
     }
     return f;
@@ -171,7 +184,7 @@ float PbrBsdfT<kLayers>::pdf(const Vec3& wo, const Vec3& wi) const {
     const float* pr = at(wo).pr;
     float p = 0.0f;
     if (kLayers && pr[kSheen] > 0) p += pr[kSheen] * SheenLobe::pdf(wo, wi);
-    if (kLayers && pr[kCoat] > 0) p += pr[kCoat] * coat_.pdf(wo, wi);
+    if (kLayers && pr[kCoat] > 0 && wo.z * wi.z > 0) p += pr[kCoat] * coat_.pdf(to_coat(wo), to_coat(wi));
     if (pr[kMetal] > 0) p += pr[kMetal] * metal_.pdf(wo, wi);
     if (pr[kMetalMs] > 0) p += pr[kMetalMs] * DiffuseLobe::pdf(wo, wi);
     if (pr[kSpec] > 0) p += pr[kSpec] * spec_.pdf(wo, wi);
@@ -206,7 +219,17 @@ std::optional<BsdfSample> PbrBsdfT<kLayers>::sample(const Vec3& wo, Vec2 u, floa
             s = BsdfSample{wi, Vec3(0.0f), 0.0f, false, false, 1.0f};
             break;
         }
-        case kCoat: s = coat_.sample(wo, u); break;
+        case kCoat:
+            s = coat_.sample(to_coat(wo), u);
+            if (s && coat_tilted_) {
+                const float cos_coat = std::fabs(s->wi.z);
+                s->wi = coat_frame_.from_local(s->wi);
+                // A tilted coat's reflection below the base surface is not reflection: none.
+                if (wo.z * s->wi.z <= 0.0f) return std::nullopt;
+                // A delta's value carries 1 / |cos|: of the shading frame the integrator uses.
+                if (s->specular) s->f *= cos_coat / std::fabs(s->wi.z);
+            }
+            break;
         case kMetal: s = metal_.sample(wo, u); break;
         case kSpec: s = spec_.sample(wo, u); break;
         case kTrans: s = p_.thin_walled ? thin_.sample(wo, u, u_lobe) : glass_.sample(wo, u, u_lobe); break;
@@ -218,7 +241,7 @@ std::optional<BsdfSample> PbrBsdfT<kLayers>::sample(const Vec3& wo, Vec2 u, floa
         float w = pr[lobe];
         if (!(w > 0.0f)) return std::nullopt;
         const float mo = std::fabs(wo.z), mi = std::fabs(s->wi.z);
-        float layers = lobe == kCoat ? sheen_scale(mo) * sheen_scale(mi) : layer_scale(mo) * layer_scale(mi);
+        float layers = lobe == kCoat ? sheen_scale(mo) * sheen_scale(mi) : layer_scale(wo) * layer_scale(s->wi);
         float mix = lobe == kMetal ? metal_w_ : lobe == kSpec ? dielectric_w_ : lobe == kTrans ? trans_w_ : p_.clearcoat;
         s->f *= layers * mix;
         s->pdf *= w;

@@ -58,6 +58,9 @@ public:
     bool has_transmission() const { return trans_w_ > 0.0f; }
     /// The albedo-like colour for AOVs.
     Vec3 albedo() const { return p_.base_color; }
+    /// Tilts the clear coat to its own shading normal `n` (in this BSDF's shading frame, z >= 0):
+    /// the coat's lobe and the attenuation it puts on the layers beneath use it. Call before use.
+    void set_coat_normal(const Vec3& n);
 
 private:
     enum Lobe { kSheen, kCoat, kMetal, kMetalMs, kSpec, kDiffuse, kTrans, kNumLobes };
@@ -72,8 +75,11 @@ private:
     };
     const WoTerms& at(const Vec3& wo) const;
     float sheen_scale(float mu) const;
-    float coat_scale(float mu) const;
-    float layer_scale(float mu) const { return sheen_scale(mu) * coat_scale(mu); }
+    float coat_scale(float mu) const;  ///< mu: the cosine in the coat's frame
+    /// |cos| of w against the coat's normal.
+    float coat_mu(const Vec3& w) const { return std::fabs(coat_tilted_ ? glm::dot(w, coat_frame_.z) : w.z); }
+    Vec3 to_coat(const Vec3& w) const { return coat_tilted_ ? coat_frame_.to_local(w) : w; }
+    float layer_scale(const Vec3& w) const { return sheen_scale(std::fabs(w.z)) * coat_scale(coat_mu(w)); }
     Vec3 diffuse_scale(const Vec3& eo, float mu_i) const;  ///< eo: E(wo) of the specular layer
     Vec3 metal_ms(float mu_o, float mu_i) const;
 
@@ -86,6 +92,8 @@ private:
     float e1_avg_ = 1.0f;
     float metal_w_, dielectric_w_, trans_w_;
     bool all_specular_ = false;
+    bool coat_tilted_ = false;
+    Frame coat_frame_{};
     mutable WoTerms wo_;  ///< a cache: a PbrBsdfT is used by one thread (per path vertex)
 };
 

@@ -33,6 +33,9 @@ namespace ptcr {
 struct MaterialPoint {
     BsdfVariant bsdf{DiffuseBsdf{Vec3(0.8f)}};
     Vec3 ns{0.0f, 0.0f, 1.0f};  ///< shading normal after normal mapping
+    /// The clear coat's own shading normal (its normal map, or the unmapped normal when only
+    /// the base is normal-mapped: KHR_materials_clearcoat); (0, 0, 0) = the same as `ns`.
+    Vec3 coat_ns{0.0f};
     Vec3 emission{0.0f};        ///< front-side emitted radiance
     float alpha = 1.0f;         ///< coverage in [0,1] (1 for opaque materials)
     bool unlit = false;         ///< emits its base colour, scatters nothing

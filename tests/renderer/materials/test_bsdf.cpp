@@ -436,3 +436,70 @@ TEST_CASE("The base-lobes BSDF is the full model for materials without sheen, cl
     CHECK(!base_lobes_only(sheen));
     CHECK(!base_lobes_only(glass));
 }
+
+TEST_CASE("A tilted clear coat (its own normal map) matches its pdf, is reciprocal and keeps energy", "[chi2][bsdf][coat]") {
+    PbrParams p = base_params();
+    p.metallic = 1.0f;
+    p.roughness = 0.6f;
+    p.clearcoat = 1.0f;
+    p.clearcoat_roughness = 0.35f;
+    const Vec3 tilt = glm::normalize(Vec3(0.35f, -0.2f, 1.0f));
+    auto make = [&] {
+        PbrBsdf b(p);
+        b.set_coat_normal(tilt);
+        return b;
+    };
+    for (float ct : {0.9f, 0.5f}) {
+        PbrBsdf b = make();
+        const Vec3 wo = wo_at(ct);
+        IndependentSampler s(41);
+        test::Chi2Options o;
+        o.num_tests = 3;
+        o.samples = 200000;
+        auto r = test::chi2_test(
+            [&](int i) -> std::optional<Vec3> {
+                s.start(6, static_cast<uint64_t>(i));
+                float uc = s.get1d();
+                auto bs = b.sample(wo, s.get2d(), uc);
+                if (!bs) return std::nullopt;
+                CHECK(bs->pdf == Approx(b.pdf(wo, bs->wi)).epsilon(1e-3).margin(1e-6));
+                return bs->wi;
+            },
+            [&](const Vec3& w) { return double(b.pdf(wo, w)); }, o);
+        INFO("tilted coat cos " << ct << ": " << r.message);
+        REQUIRE(r.passed);
+    }
+    // The tilt moves the coat's highlight: the mirror of wo about the coat normal is brighter
+    // with the tilt than the mirror about the shading normal.
+    {
+        PbrParams q = p;
+        q.clearcoat_roughness = 0.1f;
+        PbrBsdf flat(q), tilted(q);
+        tilted.set_coat_normal(tilt);
+        const Vec3 wo = wo_at(0.8f);
+        const Vec3 r_tilt = glm::reflect(-wo, tilt), r_flat(-wo.x, -wo.y, wo.z);
+        CHECK(luminance(tilted.eval(wo, r_tilt)) > 2.0f * luminance(flat.eval(wo, r_tilt)));
+        CHECK(luminance(flat.eval(wo, r_flat)) > 2.0f * luminance(tilted.eval(wo, r_flat)));
+    }
+    test::Rng rng(43);
+    PbrBsdf b = make();
+    for (int i = 0; i < 500; ++i) {
+        Vec3 a = rng.unit_vector(), d = rng.unit_vector();
+        a.z = std::fabs(a.z) + 0.01f;
+        d.z = std::fabs(d.z) + 0.01f;
+        a = glm::normalize(a);
+        d = glm::normalize(d);
+        Vec3 f1 = b.eval(a, d), f2 = b.eval(d, a);
+        REQUIRE(f1.x == Approx(f2.x).epsilon(2e-3).margin(1e-5));
+    }
+    PbrParams white = p;
+    white.base_color = Vec3(1.0f);
+    PbrBsdf w(white);
+    w.set_coat_normal(tilt);
+    for (float ct : {0.95f, 0.5f, 0.15f}) {
+        double e = albedo(w, wo_at(ct), 100000, 7);
+        INFO("cos " << ct << " albedo " << e);
+        CHECK(e <= 1.01);
+        CHECK(e > 0.8);
+    }
+}
