@@ -1,10 +1,22 @@
 #include "renderer/lights/area_lights.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ptcr {
 
+Vec3 textured_emission(const Material& mat, const TextureStore& textures, const Vec2 uv_sets[2]) {
+    if (!mat.desc.emissive_texture.present()) return mat.emission;
+    return mat.emission * Vec3(textures.eval(mat.desc.emissive_texture, uv_sets, true));
+}
+
 namespace {
+// Barycentric points of a 7-point rule over a triangle (centroid, and towards each corner and
+// each edge midpoint): the average emission of a textured light, for choosing lights.
+constexpr float kAvgPoints[7][2] = {{1.0f / 3, 1.0f / 3}, {2.0f / 3, 1.0f / 6}, {1.0f / 6, 2.0f / 3},
+                                    {1.0f / 6, 1.0f / 6}, {0.5f, 0.25f},       {0.25f, 0.5f},
+                                    {0.25f, 0.25f}};
+
 Light area_light(LightKind kind, const Material& mat, uint32_t prim, uint32_t index, double area) {
     Light l;
     l.kind = kind;
@@ -19,7 +31,7 @@ Light area_light(LightKind kind, const Material& mat, uint32_t prim, uint32_t in
 }  // namespace
 
 AreaLights collect_area_lights(const SceneGeometry& geom, const std::vector<Material>& materials,
-                               size_t reserve_extra) {
+                               const TextureStore& textures, size_t reserve_extra) {
     AreaLights out;
     auto is_light = [&](int32_t mid) { return materials[static_cast<size_t>(mid)].sampled_as_light(); };
     const std::vector<Instance>& instances = geom.instances();
@@ -49,10 +61,31 @@ AreaLights collect_area_lights(const SceneGeometry& geom, const std::vector<Mate
             const double area =
                 0.5 * glm::length(glm::cross(Vec3d(t.p1) - Vec3d(t.p0), Vec3d(t.p2) - Vec3d(t.p0)));
             if (!(area > 0.0)) continue;
+            const Material& mat = materials[static_cast<size_t>(mid)];
+            Light l = area_light(LightKind::Triangle, mat, in.prim_base + p, static_cast<uint32_t>(out.triangles.size()), area);
+            if (mat.desc.emissive_texture.present()) {
+                std::array<Vec2, 6> uv{};
+                if (!g.vidx.empty() && g.vidx[3 * p] != ~0u)
+                    for (int c = 0; c < 3; ++c) {
+                        uv[static_cast<size_t>(c)] = g.uvs[g.vidx[3 * p + static_cast<uint32_t>(c)]];
+                        uv[static_cast<size_t>(c) + 3] = g.uvs1[g.vidx[3 * p + static_cast<uint32_t>(c)]];
+                    }
+                Vec3 avg(0.0f);
+                for (const auto& b : kAvgPoints) {
+                    const float b2 = 1.0f - b[0] - b[1];
+                    const Vec2 at[2] = {b[0] * uv[0] + b[1] * uv[1] + b2 * uv[2], b[0] * uv[3] + b[1] * uv[4] + b2 * uv[5]};
+                    avg += textured_emission(mat, textures, at);
+                }
+                l.emission = avg / 7.0f;
+                if (!(max_component(l.emission) > 0.0f)) continue;  // black here: nothing to sample
+                l.textured = true;
+                l.material = mid;
+                l.uv = static_cast<uint32_t>(out.uvs.size());
+                out.uvs.push_back(uv);
+            }
             if (light_of_tri.empty()) light_of_tri.assign(g.size(), -1);
             light_of_tri[p] = static_cast<int32_t>(out.lights.size());
-            out.lights.push_back(area_light(LightKind::Triangle, materials[static_cast<size_t>(mid)],
-                                            in.prim_base + p, static_cast<uint32_t>(out.triangles.size()), area));
+            out.lights.push_back(l);
             out.triangles.push_back(t);
         }
     }
@@ -63,8 +96,26 @@ AreaLights collect_area_lights(const SceneGeometry& geom, const std::vector<Mate
         if (!is_light(mid)) continue;
         const double area = geom.sphere(i).surface_area();
         if (!(area > 0.0)) continue;
+        const Material& mat = materials[static_cast<size_t>(mid)];
+        Light l = area_light(LightKind::Sphere, mat, ntri + i, i, area);
+        if (mat.desc.emissive_texture.present()) {
+            // The texture's average over the sphere: 64 points of a Fibonacci lattice.
+            Vec3 avg(0.0f);
+            constexpr int kN = 64;
+            for (int k = 0; k < kN; ++k) {
+                const double z = 1.0 - (2.0 * k + 1.0) / kN, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+                const double phi = 2.399963229728653 * k;
+                const Vec2 uv = sphere_uv(Vec3d(r * std::cos(phi), r * std::sin(phi), z));
+                const Vec2 at[2] = {uv, uv};
+                avg += textured_emission(mat, textures, at);
+            }
+            l.emission = avg / float(kN);
+            if (!(max_component(l.emission) > 0.0f)) continue;
+            l.textured = true;
+            l.material = mid;
+        }
         out.sphere_light[i] = static_cast<int32_t>(out.lights.size());
-        out.lights.push_back(area_light(LightKind::Sphere, materials[static_cast<size_t>(mid)], ntri + i, i, area));
+        out.lights.push_back(l);
     }
     return out;
 }

@@ -157,6 +157,13 @@ Vec3 light_emitted(const Light& light, const Vec3& ng, const Vec3& w) {
 
 namespace {
 
+// A textured sphere light's radiance at object-space point p_obj on its unit sphere.
+Vec3 sphere_radiance(const RenderScene& scene, const Light& light, const Vec3d& p_obj) {
+    const Vec2 uv = sphere_uv(p_obj);
+    const Vec2 at[2] = {uv, uv};
+    return scene.textured_light_radiance(light, at);
+}
+
 // True if `ref` lies in front of the light point's tangent plane by more than the rounding error
 // of the two points. A one-sided emitter lights nothing coplanar with it (the other triangle of
 // its own face, say); the cosine's sign there is rounding noise and would let a one-sided light
@@ -243,12 +250,18 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
     }
     LightSample s;
     float pdf = 0.0f;
+    Vec3 emitted = light.emission;  // textured lights: at the sampled point
     if (light.kind == LightKind::Triangle) {
         const TriangleVerts& t = scene.emitter_triangle(light.index);
         Vec2 b = sample_uniform_triangle(u);
         TriangleHit h{0.0f, b.x, b.y, 1.0f - b.x - b.y};
         s.point = triangle_point(h, t.p0, t.p1, t.p2);
         s.point.planar_prim = light.prim;
+        if (light.textured) {
+            const auto& uv = scene.emitter_uvs(light);
+            const Vec2 at[2] = {h.b0 * uv[0] + h.b1 * uv[1] + h.b2 * uv[2], h.b0 * uv[3] + h.b1 * uv[4] + h.b2 * uv[5]};
+            emitted = scene.textured_light_radiance(light, at);
+        }
         pdf = area_to_solid_angle(static_cast<float>(1.0 / light.area), ref.p, s.point.p, s.point.ng);
     } else {
         const SphereShape& sph = scene.sphere(light.index);
@@ -277,11 +290,13 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
             Vec3d n_world = Vec3d(-f.from_local(w_local));  // outward normal at the point
             Vec3d p_obj = glm::normalize(transform_vector(sph.object_from_world, n_world * sph.radius));
             s.point = sphere_point(sph, p_obj);
+            if (light.textured) emitted = sphere_radiance(scene, light, p_obj);
             pdf = static_cast<float>(1.0 / (2.0 * M_PI * one_minus_cos_max));
         } else {
             Vec3 d = sample_uniform_sphere(u);
             Vec3d p_obj = glm::normalize(Vec3d(d));
             s.point = sphere_point(sph, p_obj);
+            if (light.textured) emitted = sphere_radiance(scene, light, p_obj);
             pdf = area_to_solid_angle(ellipsoid_area_pdf(sph, p_obj), ref.p, s.point.p, s.point.ng);
         }
     }
@@ -290,7 +305,7 @@ std::optional<LightSample> sample_light(const RenderScene& scene, const SurfaceP
     if (!(pdf > 0.0f) || !std::isfinite(pdf) || !(len > 0.0f)) return std::nullopt;
     if (!light.two_sided && !robustly_in_front(s.point, ref)) return std::nullopt;
     s.wi = d / len;
-    s.le = light_emitted(light, s.point.ng, -s.wi);
+    s.le = emission_toward(emitted, light.two_sided, light.cosine, s.point.ng, -s.wi);
     s.pdf = pdf * pmf;
     return s;
 }

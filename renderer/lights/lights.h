@@ -41,6 +41,12 @@ struct Light {
     bool cosine = false;  ///< radiance scales with |cos| to the normal
     double area = 0.0;
     double flux = 0.0;    ///< non-area lights: the power estimate used for selection
+    /// An emissive texture: `emission` is then its average over the light (for selection) and
+    /// the radiance at a point is the material's emission times the texture there
+    /// (RenderScene::emitter_radiance); `material` and `uv` (into AreaLights::uvs) say how.
+    bool textured = false;
+    int32_t material = -1;
+    uint32_t uv = 0;
     double power() const;
     bool is_area() const { return kind == LightKind::Triangle || kind == LightKind::Sphere; }
 };

@@ -27,10 +27,10 @@ struct Material {
     /// lobes): with media, paths and shadow rays cross it without a bounce (medium.cpp).
     bool index_matched = false;
     bool is_emissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
-    /// Emits a radiance that light sampling can find: constant over the surface (a textured
-    /// emitter's varies, which choosing lights by constant power would get wrong: it is found by
-    /// BSDF sampling only) and not unlit (an unlit material shows its colour, lighting nothing).
-    bool sampled_as_light() const { return is_emissive() && !desc.emissive_texture.present() && !desc.unlit; }
+    /// Emits a radiance that light sampling can find: any emitter, textured ones included
+    /// (renderer/lights/area_lights.h), except unlit materials (they show their colour and
+    /// light nothing).
+    bool sampled_as_light() const { return is_emissive() && !desc.unlit; }
     /// Thick (volumetric) transmission: light refracts into a medium and is absorbed over distance.
     bool is_volumetric() const { return desc.transmission > 0.0f && desc.thickness > 0.0f; }
 };

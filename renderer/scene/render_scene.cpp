@@ -48,10 +48,11 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
     s.specialize_lobes_ = opt.specialize_lobes;
 
-    AreaLights area = collect_area_lights(s.geometry_, s.materials_);
+    AreaLights area = collect_area_lights(s.geometry_, s.materials_, *s.textures_.store);
     s.geometry_.assign_lights(std::move(area.light_of_tri), std::move(area.sphere_light));
     s.lights_ = std::move(area.lights);
     s.emitter_tris_ = std::move(area.triangles);
+    s.emitter_uvs_ = std::move(area.uvs);
     if (!s.lights_.empty()) s.effects_.add(Effect::EmissiveGeometry);
 
     // Background, sun and punctual lights join the area lights (renderer/lights/scene_lighting.h).

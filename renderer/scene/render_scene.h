@@ -12,6 +12,7 @@
 // Baking with `reuse` (the previous bake of the same document) shares every part that did not
 // change: moving an object rebuilds only the top level and the light list, whatever the size of
 // its mesh (docs/editing.md).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "engine/diagnostics.h"
 #include "engine/scene_desc.h"
 #include "renderer/scene/effects.h"
+#include "renderer/lights/area_lights.h"
 #include "renderer/lights/lights.h"
 #include "renderer/geometry/scene_geometry.h"
 #include "renderer/materials/material.h"
@@ -119,6 +121,12 @@ public:
     std::vector<TriangleVerts> world_triangles() const { return geometry_.world_triangles(); }
     /// World-space vertices of emissive triangle `i` (Light::index of a triangle light).
     const TriangleVerts& emitter_triangle(uint32_t i) const { return emitter_tris_[i]; }
+    /// The radiance a textured light `l` emits at UVs `uv_sets` (renderer/lights/area_lights.h).
+    Vec3 textured_light_radiance(const Light& l, const Vec2 uv_sets[2]) const {
+        return textured_emission(materials_[static_cast<size_t>(l.material)], *textures_.store, uv_sets);
+    }
+    /// A textured triangle light's corner UVs (AreaLights::uvs).
+    const std::array<Vec2, 6>& emitter_uvs(const Light& l) const { return emitter_uvs_[l.uv]; }
     const SphereShape& sphere(size_t i) const { return geometry_.sphere(i); }
     /// Instances of the top level (the flat geometry, when present, is instance 0).
     const std::vector<Instance>& instances() const { return geometry_.instances(); }
@@ -151,6 +159,7 @@ private:
     SceneGeometry geometry_;
     std::vector<Light> lights_;
     std::vector<TriangleVerts> emitter_tris_;  ///< world space, indexed by Light::index
+    std::vector<std::array<Vec2, 6>> emitter_uvs_;  ///< textured triangle lights, by Light::uv
     LightSampler light_sampler_;
     SceneLighting lighting_;
     EffectSet effects_;

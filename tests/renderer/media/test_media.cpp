@@ -27,9 +27,10 @@ struct Estimate {
 };
 
 Estimate estimate(const RenderScene& scene, const Ray& ray, int n, int max_bounces, uint64_t seed,
-                  uint64_t pixel = 0) {
+                  uint64_t pixel = 0, LightStrategy strategy = LightStrategy::Mis) {
     IntegratorSettings is;
     is.max_bounces = max_bounces;
+    is.light_strategy = strategy;
     PathIntegrator integ(scene, is);
     Sampler s(SamplerKind::Independent, seed);
     TraceCounters tc;
@@ -76,14 +77,8 @@ MaterialDesc index_matched(Vec3 sigma_s, Vec3 att_color = Vec3(1.0f), float att_
 }
 
 /// An emitting quad of radiance `le` at z = z0 facing +z (towards a camera on +z).
-void add_emitter(SceneDesc& s, Vec3 le, double z0, bool hidden_from_light_sampling = false) {
+void add_emitter(SceneDesc& s, Vec3 le, double z0) {
     MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), le);
-    if (hidden_from_light_sampling) {
-        TextureDesc one;
-        one.kind = TextureDesc::Kind::Checker;
-        one.checker_a = one.checker_b = Vec3(1.0f);
-        lamp.emissive_texture.texture = s.add_texture(one);
-    }
     ObjectDesc o;
     o.shape = ShapeKind::Quad;
     o.material = s.add_material(lamp);
@@ -343,12 +338,12 @@ TEST_CASE("Absorbing, scattering sphere agrees with an analog random walk", "[me
 }
 
 TEST_CASE("Fog with an area light: light sampling with MIS agrees with phase sampling alone", "[media][render]") {
-    // The same lamp once as a sampled light, once hidden from light sampling (a constant
-    // emissive texture): NEE from scattering points and surfaces must give the same mean.
+    // The same lamp rendered with light sampling (MIS) and with phase and BSDF sampling alone:
+    // NEE from scattering points and surfaces must give the same mean.
     // Config 0: global chromatic fog. Config 1: no fog, but a bounded fog (an index-matched box
     // with a scattering, absorbing interior) that shadow rays and paths cross.
     for (int cfg = 0; cfg < 2; ++cfg) {
-        auto make = [cfg](bool hide) {
+        auto make = [cfg] {
             SceneDesc s;
             MaterialId floor = s.add_material(diffuse_material("floor", Vec3(0.6f)));
             ObjectDesc f;
@@ -357,12 +352,6 @@ TEST_CASE("Fog with an area light: light sampling with MIS agrees with phase sam
             f.transform = scale_matrix({3, 1, 3});
             s.add_object(f);
             MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(3.0f, 2.5f, 2.0f));
-            if (hide) {
-                TextureDesc one;
-                one.kind = TextureDesc::Kind::Checker;
-                one.checker_a = one.checker_b = Vec3(1.0f);
-                lamp.emissive_texture.texture = s.add_texture(one);
-            }
             ObjectDesc l;
             l.shape = ShapeKind::Quad;
             l.material = s.add_material(lamp);
@@ -382,9 +371,8 @@ TEST_CASE("Fog with an area light: light sampling with MIS agrees with phase sam
             }
             return s;
         };
-        auto lit = bake(make(false)), hidden = bake(make(true));
+        auto lit = bake(make());
         REQUIRE_FALSE(lit->lights().empty());
-        REQUIRE(hidden->lights().empty());
         CHECK(lit->has_index_matched() == (cfg == 1));
         test::Rng rng(5);
         double z2 = 0.0;
@@ -395,7 +383,7 @@ TEST_CASE("Fog with an area light: light sampling with MIS agrees with phase sam
             Vec3 o(0.0f, 0.8f, 3.0f);
             Ray ray{o, glm::normalize(target - o)};
             Estimate a = estimate(*lit, ray, 4000, 16, 1, static_cast<uint64_t>(r));
-            Estimate b = estimate(*hidden, ray, 16000, 16, 2, static_cast<uint64_t>(r));
+            Estimate b = estimate(*lit, ray, 16000, 16, 2, static_cast<uint64_t>(r), LightStrategy::BsdfOnly);
             CHECK(a.invalid + b.invalid == 0);
             for (int c = 0; c < 3; ++c) {
                 double v = a.var[c] + b.var[c];

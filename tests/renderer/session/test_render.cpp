@@ -326,50 +326,61 @@ TEST_CASE("Thin lens: rays through a pixel meet on the focal plane; pinhole rays
     CHECK(std::atan2(top.d.y, -top.d.z) == Approx(25.0 * M_PI / 180).epsilon(1e-5));
 }
 
-TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform and cosine emitters", "[render]") {
-    // The same emitter once as a sampled light, once hidden from light sampling (an emissive
-    // texture of constant 1 makes the renderer find it by BSDF sampling only).
-    for (int cfg = 0; cfg < 3; ++cfg) {
-        const bool cosine = cfg == 2, specular_floor = cfg >= 1;
-        auto make = [&](bool hide) {
-            SceneDesc s;
-            MaterialDesc floor = diffuse_material("floor", Vec3(0.7f));
-            floor.metallic = 0.0f;
-            floor.specular = specular_floor ? 1.0f : 0.0f;
-            floor.roughness = 0.4f;
-            MaterialId fm = s.add_material(floor);
-            MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(4.0f, 3.0f, 2.0f));
-            lamp.cosine_emission = cosine;
-            if (hide) {
-                TextureDesc one;
-                one.kind = TextureDesc::Kind::Checker;
-                one.checker_a = one.checker_b = Vec3(1.0f);
-                lamp.emissive_texture.texture = s.add_texture(one);
-            }
-            MaterialId lm = s.add_material(lamp);
-            ObjectDesc f;
-            f.shape = ShapeKind::Quad;
-            f.material = fm;
-            f.transform = scale_matrix({3, 1, 3});
-            s.add_object(f);
-            ObjectDesc l;
-            l.shape = ShapeKind::Quad;
-            l.material = lm;
-            // Large and close, so that BSDF sampling alone finds it often enough for its error
-            // to be near-Gaussian at this sample count.
-            l.transform = compose_trs({0.3, 1.2, 0}, {180, 0, 20}, {1.8, 1, 1.8});  // faces down
-            s.add_object(l);
-            CameraDesc cam;
-            cam.position = {0, 2.5, 3.5};
-            cam.target = {0, 0, 0};
-            cam.vfov_deg = 50;
-            s.add_camera(cam);
-            return s;
-        };
-        const char* mode = std::getenv("PTCR_DBG_MODE");
-        int m = mode ? std::atoi(mode) : 0;
-        FilmSnapshot a = render(make(m == 2), 24, 24, m == 2 ? 1024 : 256, 0, {}, 1);
-        FilmSnapshot b = render(make(m != 1), 24, 24, m == 1 ? 256 : 1024, 0, {}, 2);
+TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform, cosine and textured emitters", "[render]") {
+    // The same emitter rendered with MIS (light sampling included) and with BSDF sampling alone:
+    // both estimate the same image. A textured emitter (a checker of 0.2 and 1) is light-sampled
+    // with the texture's radiance at the sampled point.
+    for (int cfg = 0; cfg < 4; ++cfg) {
+        const bool cosine = cfg == 2, specular_floor = cfg == 1 || cfg == 2, textured = cfg == 3;
+        SceneDesc s;
+        MaterialDesc floor = diffuse_material("floor", Vec3(0.7f));
+        floor.metallic = 0.0f;
+        floor.specular = specular_floor ? 1.0f : 0.0f;
+        floor.roughness = 0.4f;
+        MaterialId fm = s.add_material(floor);
+        MaterialDesc lamp = diffuse_material("lamp", Vec3(0.0f), Vec3(4.0f, 3.0f, 2.0f));
+        lamp.cosine_emission = cosine;
+        if (textured) {
+            TextureDesc checker;
+            checker.kind = TextureDesc::Kind::Checker;
+            checker.checker_a = Vec3(1.0f);
+            checker.checker_b = Vec3(0.2f);
+            checker.checker_scale = 3.0f;
+            lamp.emissive_texture.texture = s.add_texture(checker);
+        }
+        MaterialId lm = s.add_material(lamp);
+        ObjectDesc f;
+        f.shape = ShapeKind::Quad;
+        f.material = fm;
+        f.transform = scale_matrix({3, 1, 3});
+        s.add_object(f);
+        ObjectDesc l;
+        l.shape = ShapeKind::Quad;
+        l.material = lm;
+        // Large and close, so that BSDF sampling alone finds it often enough for its error
+        // to be near-Gaussian at this sample count.
+        l.transform = compose_trs({0.3, 1.2, 0}, {180, 0, 20}, {1.8, 1, 1.8});  // faces down
+        s.add_object(l);
+        CameraDesc cam;
+        cam.position = {0, 2.5, 3.5};
+        cam.target = {0, 0, 0};
+        cam.vfov_deg = 50;
+        s.add_camera(cam);
+        auto scene = test::bake_clean(s);
+        if (textured) {  // light-sampled, by the texture's average
+            REQUIRE(scene->lights().size() >= 2);
+            CHECK(scene->lights()[0].textured);
+        }
+        RenderSettings rs;
+        rs.width = rs.height = 24;
+        rs.integrator.sampler = SamplerKind::Independent;
+        rs.spp = 256;
+        rs.seed = 1;
+        FilmSnapshot a = test::render_film(scene, s.cameras[0], rs);
+        rs.spp = 1024;
+        rs.seed = 2;
+        rs.integrator.light_strategy = LightStrategy::BsdfOnly;
+        FilmSnapshot b = test::render_film(scene, s.cameras[0], rs);
         // Compare 2x2-pixel blocks: sums of independent pixels are closer to Gaussian.
         double z2 = 0;
         int n = 0;
@@ -387,15 +398,10 @@ TEST_CASE("Light sampling with MIS and BSDF sampling alone agree, for uniform an
                 z2 += (la - lb) * (la - lb) / v;
                 ++n;
             }
-        if (std::getenv("PTCR_DBG_MODE")) {
-            Image va = Image::rgb(a.width, a.height, a.rgb), vb = Image::rgb(b.width, b.height, b.rgb);
-            for (size_t i = 0; i < a.variance.size(); ++i) { va.f32[3 * i + 2] = a.variance[i]; vb.f32[3 * i + 2] = b.variance[i]; }
-            write_image("/tmp/r/mis_a" + std::to_string(cfg) + ".pfm", va);
-            write_image("/tmp/r/mis_b" + std::to_string(cfg) + ".pfm", vb);
-        }
         double ma = 0, mb = 0;
         for (size_t i = 0; i < a.rgb.size(); ++i) { ma += double(a.rgb[i]); mb += double(b.rgb[i]); }
-        INFO("config " << cfg << (cosine ? " cosine" : " uniform") << " emitter: mean z^2 " << z2 / n << " over " << n << "; means " << ma << " vs " << mb);
+        INFO("config " << cfg << (cosine ? " cosine" : textured ? " textured" : " uniform") << " emitter: mean z^2 "
+                       << z2 / n << " over " << n << "; means " << ma << " vs " << mb);
         REQUIRE(n > 50);
         CHECK(z2 / n < 1.5);
         CHECK(z2 / n > 0.6);
