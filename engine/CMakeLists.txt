@@ -8,6 +8,7 @@ add_library(ptcr_engine STATIC
   builtin_seed_scenes.cpp
   procedural.cpp
   scene_loader.cpp
+  memory_budget.cpp
   image.cpp
   loaders/gltf_loader.cpp
   loaders/gltf_accessor.cpp

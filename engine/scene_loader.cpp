@@ -89,7 +89,8 @@ LoadResult load_scene(const std::string& spec, const LoadOptions& options) {
     if (ext == ".gltf" || ext == ".glb" || ext == ".obj") {
         GltfOptions gopt;
         gopt.scene = options.gltf_scene;
-        r = (ext == ".obj") ? load_obj(spec) : load_gltf(spec, gopt);
+        gopt.memory_budget = options.memory_budget;
+        r = (ext == ".obj") ? load_obj(spec, options.memory_budget) : load_gltf(spec, gopt);
         if (r.scene) tag_mesh_sources(*r.scene, spec, ext == ".obj" ? -1 : options.gltf_scene);
         if (r.scene) add_default_lighting(*r.scene, r.diagnostics, spec, ext == ".obj");
         return r;

@@ -15,6 +15,8 @@ struct LoadResult {
 
 struct LoadOptions {
     int gltf_scene = -1;  ///< glTF: which of the file's scenes; -1 = its default scene
+    /// glTF: bytes the decoded meshes may take (0: the memory available; engine/memory_budget.h).
+    uint64_t memory_budget = 0;
 };
 
 /// The lighting given to a model file without any light (docs/import.md): the analytic daylight

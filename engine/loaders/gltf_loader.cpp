@@ -3,6 +3,7 @@
 // tree, accessors, meshes and materials are converted in gltf_scene.cpp, gltf_accessor.cpp,
 // gltf_mesh.cpp and gltf_material.cpp.
 #include "engine/loaders/gltf_loader.h"
+#include "engine/memory_budget.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -173,6 +174,33 @@ void report_tinygltf(Diagnostics& diag, const std::string& path, bool glb, bool 
     }
 }
 
+// Refuses, before decoding, a model whose primitives' vertices and indices would not fit in
+// memory (engine/memory_budget.h). Accessors that do not fit their buffer view (or have none)
+// are refused with their own error when decoded; only the ones that would decode count here.
+std::optional<std::string> check_model_memory(const tinygltf::Model& model, uint64_t budget) {
+    auto count = [&](int a) -> uint64_t {
+        if (a < 0 || static_cast<size_t>(a) >= model.accessors.size()) return 0;
+        const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(a)];
+        if (acc.bufferView < 0 || static_cast<size_t>(acc.bufferView) >= model.bufferViews.size()) return 0;
+        const int comp = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(acc.componentType));
+        const int n = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
+        if (comp <= 0 || n <= 0) return 0;
+        const uint64_t span = uint64_t(acc.count) * uint64_t(comp) * uint64_t(n);
+        return span <= model.bufferViews[static_cast<size_t>(acc.bufferView)].byteLength ? acc.count : 0;
+    };
+    uint64_t vertices = 0, indices = 0;
+    for (const auto& m : model.meshes)
+        for (const auto& p : m.primitives) {
+            auto it = p.attributes.find("POSITION");
+            const uint64_t v = it == p.attributes.end() ? 0 : count(it->second);
+            vertices += v;
+            indices += p.indices >= 0 ? count(p.indices) : v;
+        }
+    return check_memory(vertices * kLoadBytesPerVertex + indices * kLoadBytesPerIndex, budget,
+                        "loading " + std::to_string(vertices) + " vertices and " + std::to_string(indices / 3) +
+                            " triangles");
+}
+
 void load(const std::string& path, const GltfOptions& options, LoadResult& r) {
     Diagnostics& diag = r.diagnostics;
     const FileLoc loc{path, 0};
@@ -228,6 +256,11 @@ void load(const std::string& path, const GltfOptions& options, LoadResult& r) {
     for (const std::string& e : model.extensionsUsed)
         if (!is_supported(e))
             diag.info(loc, "extensionsUsed: extension '" + e + "' is not supported; ignored");
+
+    if (auto e = check_model_memory(model, options.memory_budget)) {
+        diag.error(loc, *e);
+        return;
+    }
 
     SceneDesc scene;
     scene.name = std::filesystem::path(path).stem().string();

@@ -19,6 +19,7 @@
 //
 // The importer's parts are listed in engine/loaders/obj_internal.h; this file drives them.
 #include "engine/loaders/obj_loader.h"
+#include "engine/memory_budget.h"
 
 #include <filesystem>
 #include <istream>
@@ -183,7 +184,7 @@ void ObjectBuilder::add_object(const tinyobj::shape_t& shape, int mat, MeshDesc 
 }
 
 /// Imports the file into r (the body of load_obj, which adds the handling of exceptions).
-void import_obj(const std::string& path, LoadResult& r) {
+void import_obj(const std::string& path, uint64_t memory_budget, LoadResult& r) {
     Diagnostics& diag = r.diagnostics;
     const FileLoc file_loc{path, 0};
     FileText text;
@@ -192,6 +193,14 @@ void import_obj(const std::string& path, LoadResult& r) {
         return;
     }
     ObjScan scan = scan_obj(text.data(), text.size());
+    // Refuse before parsing what would not fit: the parser's copy and ours (face corners are
+    // indexed three times: positions, normals, UVs).
+    if (auto e = check_memory(scan.v_lines.size() * kLoadBytesPerVertex + scan.faces * 3 * 16, memory_budget,
+                              "loading " + std::to_string(scan.v_lines.size()) + " vertices and " +
+                                  std::to_string(scan.faces) + " faces")) {
+        diag.error(file_loc, *e);
+        return;
+    }
     ParsedObj p;
     if (!parse_obj(path, text, scan, p, diag)) return;
     diag.append(p.reader->diag);
@@ -224,11 +233,11 @@ void import_obj(const std::string& path, LoadResult& r) {
 
 }  // namespace
 
-LoadResult load_obj(const std::string& path) {
+LoadResult load_obj(const std::string& path, uint64_t memory_budget) {
     LoadResult r;
     const FileLoc file_loc{path, 0};
     try {
-        import_obj(path, r);
+        import_obj(path, memory_budget, r);
     } catch (const std::bad_alloc&) {
         r.diagnostics.error(file_loc, "out of memory while loading");
         r.scene.reset();

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 // Wavefront OBJ + MTL import (tinyobjloader) into a SceneDesc.
 #include <string>
 
@@ -7,6 +8,7 @@
 namespace ptcr {
 
 /// Loads `path` and the MTL files it references. Never throws.
-LoadResult load_obj(const std::string& path);
+/// `memory_budget`: bytes the decoded file may take (0: the memory available, engine/memory_budget.h).
+LoadResult load_obj(const std::string& path, uint64_t memory_budget = 0);
 
 }  // namespace ptcr

@@ -1,8 +1,11 @@
 #include "renderer/scene/render_scene.h"
 
+#include <algorithm>
 #include <chrono>
+#include <unordered_set>
 
 #include "renderer/lights/area_lights.h"
+#include "engine/memory_budget.h"
 #include "renderer/scene/render_origin.h"
 
 namespace ptcr {
@@ -33,17 +36,40 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     RenderScene& s = *scene;
     const FileLoc loc{desc.name, 0};
 
+    // Refuse what would not fit: small objects copied into the flat geometry (within its
+    // budget), every other mesh once as an instance.
+    std::optional<SceneDesc> refused;
+    {
+        uint64_t tris = 0, flat = 0;
+        std::unordered_set<const MeshDesc*> seen;
+        for (const ObjectDesc& o : desc.objects) {
+            if (!o.visible || o.mesh < 0 || static_cast<size_t>(o.mesh) >= desc.meshes.size()) continue;
+            const MeshDesc* m = &desc.meshes[static_cast<size_t>(o.mesh)];
+            const uint64_t n = m->indices.size() / 3;
+            if (n <= SceneGeometry::kFlattenObjectTriangles && flat + n <= opt.flatten_triangles) flat += n;
+            else if (seen.insert(m).second) tris += n;
+        }
+        tris += flat;
+        if (auto e = check_memory(tris * kBakeBytesPerTriangle, opt.memory_budget,
+                                  "rendering " + std::to_string(tris) + " triangles")) {
+            diag.error(loc, *e);
+            refused = desc;
+            refused->objects.clear();
+        }
+    }
+    const SceneDesc& d = refused ? *refused : desc;
+
     // The sky table (if a new one is needed) bakes on its own thread meanwhile.
-    std::future<SkyBake> sky = start_sky_bake(desc, opt.background_override, reuse ? &reuse->lighting_ : nullptr);
+    std::future<SkyBake> sky = start_sky_bake(d, opt.background_override, reuse ? &reuse->lighting_ : nullptr);
 
     // Textures first: materials refer to them.
-    s.textures_ = bake_textures(desc, reuse ? &reuse->textures_ : nullptr);
+    s.textures_ = bake_textures(d, reuse ? &reuse->textures_ : nullptr);
     diag.append(s.textures_.diag);
-    s.materials_ = bake_materials(desc, s.textures_.store->size(), loc, diag, s.effects_);
-    s.media_ = bake_media(desc, s.materials_, loc, diag, s.effects_);
+    s.materials_ = bake_materials(d, s.textures_.store->size(), loc, diag, s.effects_);
+    s.media_ = bake_media(d, s.materials_, loc, diag, s.effects_);
 
-    if (opt.rebase) s.render_origin_ = choose_render_origin(desc, reuse ? &reuse->render_origin_ : nullptr);
-    s.geometry_ = SceneGeometry::bake(desc, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
+    if (opt.rebase) s.render_origin_ = choose_render_origin(d, reuse ? &reuse->render_origin_ : nullptr);
+    s.geometry_ = SceneGeometry::bake(d, reuse ? &reuse->geometry_ : nullptr, loc, diag, s.effects_,
                                       opt.flatten_triangles, opt.keep_instanced, s.render_origin_);
     s.geometry_.set_traversal(opt.use_bvh, opt.scalar_traversal);
     s.specialize_lobes_ = opt.specialize_lobes;
@@ -56,7 +82,7 @@ std::shared_ptr<const RenderScene> RenderScene::bake(const SceneDesc& desc, cons
     if (!s.lights_.empty()) s.effects_.add(Effect::EmissiveGeometry);
 
     // Background, sun and punctual lights join the area lights (renderer/lights/scene_lighting.h).
-    s.lighting_ = bake_lighting(desc, opt.background_override, s.geometry_.bounds(), s.lights_, s.effects_, diag,
+    s.lighting_ = bake_lighting(d, opt.background_override, s.geometry_.bounds(), s.lights_, s.effects_, diag,
                                 reuse ? &reuse->lighting_ : nullptr, &sky, s.render_origin_);
     const LightSelection selection = s.lights_.size() > kMaxTreeLights ? LightSelection::Power : opt.light_selection;
     s.light_sampler_.build(s.lights_, LightShapes{s.emitter_tris_, s.geometry_.spheres(), s.lighting_.punctual},

@@ -62,6 +62,9 @@ struct BakeOptions {
     /// Bake a scene far from the world origin around its centre (renderer/scene/render_origin.h);
     /// false keeps world coordinates, to test float robustness without it.
     bool rebase = true;
+    /// Bytes the baked geometry may take (0: the memory available; engine/memory_budget.h):
+    /// a scene estimated above it is refused with an error (and baked empty).
+    uint64_t memory_budget = 0;
 };
 
 class RenderScene {

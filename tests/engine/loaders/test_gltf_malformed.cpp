@@ -242,3 +242,20 @@ TEST_CASE("gltf: bad references warn or fail without crashing", "[gltf][malforme
     CHECK(has(r, Severity::Warning, {path, "nodes[2].camera"}));
     CHECK(r.scene->objects.size() == 1);
 }
+
+TEST_CASE("gltf: a model larger than the memory budget is refused before decoding", "[gltf][malformed][memory]") {
+    auto dir = temp_dir("budget");
+    Gltf g = triangle_gltf();
+    std::string path = g.write(dir, "tri");
+    GltfOptions tight;
+    tight.memory_budget = 100;  // bytes: less than one triangle's decoded size
+    LoadResult r = load_gltf(path, tight);
+    INFO(all_text(r));
+    CHECK(has(r, Severity::Error, {path, "needs about", "available"}));
+    CHECK_FALSE(r.scene);
+    GltfOptions roomy;
+    roomy.memory_budget = 1 << 20;
+    LoadResult ok = load_gltf(path, roomy);
+    REQUIRE(ok.scene);
+    CHECK(ok.scene->objects.size() == 1);
+}

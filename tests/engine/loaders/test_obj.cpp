@@ -334,3 +334,19 @@ TEST_CASE("obj: vertex colours and the scene loader dispatch", "[obj]") {
         if (m.positions[i] == Vec3(0, 0, 0)) CHECK(m.colors[i] == Vec4(1, 0, 0, 1));
     }
 }
+
+TEST_CASE("obj: a model larger than the memory budget is refused before parsing", "[obj][memory]") {
+    TempDir dir;
+    const std::string path = dir.write("big.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    LoadResult r = load_obj(path, 64);  // bytes: less than three vertices
+    INFO(dump(r));
+    REQUIRE(r.diagnostics.has_errors());
+    const std::string msg = r.diagnostics.all().front().message;
+    CHECK(r.diagnostics.all().front().loc.file == path);
+    CHECK(msg.find("3 vertices and 1 faces") != std::string::npos);
+    CHECK(msg.find("needs about") != std::string::npos);
+    CHECK_FALSE(r.scene);
+    LoadResult ok = load_obj(path, 1 << 20);
+    REQUIRE(ok.scene);
+    CHECK(ok.scene->objects.size() == 1);
+}

@@ -270,3 +270,28 @@ TEST_CASE("Flattening: the object being edited stays an instance, so moving it k
     CHECK(test::require_same_hits(*step, *fresh, 48, test::SameHit::Exact) > 500);
     CHECK(test::require_same_hits(*step, *flat, 48, test::SameHit::Object) > 500);
 }
+
+TEST_CASE("A scene larger than the memory budget is refused with the numbers, baked empty", "[bake][memory]") {
+    test::Rng rng(3);
+    SceneDesc s;
+    ObjectDesc o;
+    o.mesh = s.add_mesh(jagged_mesh(rng, 5000));
+    s.add_object(o);
+    BakeOptions tight;
+    tight.memory_budget = 4096;  // bytes: far below 5000 triangles
+    Diagnostics d;
+    auto scene = RenderScene::bake(s, tight, d);
+    REQUIRE(scene);
+    CHECK(d.has_errors());
+    bool named = false;
+    for (const auto& m : d.all()) named = named || (m.message.find("5000 triangles") != std::string::npos &&
+                                                    m.message.find("needs about") != std::string::npos);
+    CHECK(named);
+    CHECK(scene->triangle_count() == 0);
+    BakeOptions roomy;
+    roomy.memory_budget = uint64_t(1) << 30;
+    Diagnostics d2;
+    auto ok = RenderScene::bake(s, roomy, d2);
+    CHECK_FALSE(d2.has_errors());
+    CHECK(ok->triangle_count() == 5000);
+}
