@@ -88,6 +88,24 @@ std::string exr_reason(const char* msg, const char* fallback) {
     return s;
 }
 
+// tinyexr's header and image, freed on every path (its LoadEXRFromMemory leaks the header when
+// the pixel data is bad, which the sanitizer runs found).
+struct ExrOwned {
+    EXRHeader header;
+    EXRImage image;
+    bool header_parsed = false, image_loaded = false;
+    ExrOwned() {
+        InitEXRHeader(&header);
+        InitEXRImage(&image);
+    }
+    ~ExrOwned() {
+        if (image_loaded) FreeEXRImage(&image);
+        if (header_parsed) FreeEXRHeader(&header);
+    }
+    ExrOwned(const ExrOwned&) = delete;
+    ExrOwned& operator=(const ExrOwned&) = delete;
+};
+
 ImageLoadResult load_exr(const uint8_t* data, size_t size, const std::string& name) {
     EXRVersion version;
     if (ParseEXRVersionFromMemory(&version, data, size) != TINYEXR_SUCCESS)
@@ -96,47 +114,81 @@ ImageLoadResult load_exr(const uint8_t* data, size_t size, const std::string& na
         return fail(name,
                     "cannot decode image (EXR: multi-part and deep images are not supported)");
 
-    // Read the header alone first: its data window gives the size before any pixel memory.
-    EXRHeader header;
-    InitEXRHeader(&header);
+    // The header alone first: its data window gives the size before any pixel memory.
+    ExrOwned exr;
+    EXRHeader& header = exr.header;
     const char* msg = nullptr;
-    if (ParseEXRHeaderFromMemory(&header, &version, data, size, &msg) != TINYEXR_SUCCESS) {
-        FreeEXRHeader(&header);
+    const int hrc = ParseEXRHeaderFromMemory(&header, &version, data, size, &msg);
+    exr.header_parsed = true;  // FreeEXRHeader is safe on a partly filled header
+    if (hrc != TINYEXR_SUCCESS)
         return fail(name, "cannot decode image (EXR: " + exr_reason(msg, "bad header") + ")");
-    }
     const int64_t w = int64_t(header.data_window.max_x) - header.data_window.min_x + 1;
     const int64_t h = int64_t(header.data_window.max_y) - header.data_window.min_y + 1;
-    bool has_alpha = false;
-    for (int c = 0; c < header.num_channels; ++c)
-        if (std::strcmp(header.channels[c].name, "A") == 0) has_alpha = true;
-    // tinyexr reads any single channel as grey (and copies it into alpha): keep it as one.
-    const int channels = header.num_channels == 1 ? 1 : has_alpha ? 4 : 3;
-    FreeEXRHeader(&header);
     if (std::string bad = check_dimensions(w, h); !bad.empty()) return fail(name, bad);
-
-    float* rgba = nullptr;
-    int iw = 0, ih = 0;
-    msg = nullptr;
-    if (LoadEXRFromMemory(&rgba, &iw, &ih, data, size, &msg) != TINYEXR_SUCCESS || !rgba) {
-        std::free(rgba);
-        return fail(name,
-                    "cannot decode image (EXR: " + exr_reason(msg, "unreadable pixel data") + ")");
+    int idx[4] = {-1, -1, -1, -1};  // R, G, B, A
+    for (int c = 0; c < header.num_channels; ++c) {
+        static const char* const kNames[4] = {"R", "G", "B", "A"};
+        for (int k = 0; k < 4; ++k)
+            if (std::strcmp(header.channels[c].name, kNames[k]) == 0) idx[k] = c;
+        if (header.pixel_types[c] == TINYEXR_PIXELTYPE_HALF) header.requested_pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
     }
-    std::unique_ptr<float, decltype(&std::free)> owner(rgba, &std::free);
-    if (int64_t(iw) != w || int64_t(ih) != h)
+    // One channel is grey, whatever its name; otherwise R, G and B are needed.
+    const bool grey = header.num_channels == 1;
+    if (!grey && (idx[0] < 0 || idx[1] < 0 || idx[2] < 0))
+        return fail(name, "cannot decode image (EXR: no R, G and B channels)");
+    for (int c = 0; c < header.num_channels; ++c)
+        if (header.pixel_types[c] == TINYEXR_PIXELTYPE_UINT)
+            return fail(name, "cannot decode image (EXR: integer channels are not supported)");
+    const int channels = grey ? 1 : idx[3] >= 0 ? 4 : 3;
+
+    msg = nullptr;
+    const int irc = LoadEXRImageFromMemory(&exr.image, &header, data, size, &msg);
+    // On failure tinyexr has already freed the image's pixels (without clearing the pointers):
+    // freeing them again would be a double free.
+    exr.image_loaded = irc == TINYEXR_SUCCESS;
+    if (irc != TINYEXR_SUCCESS)
+        return fail(name, "cannot decode image (EXR: " + exr_reason(msg, "unreadable pixel data") + ")");
+    const EXRImage& im = exr.image;
+    if (int64_t(im.width) != w || int64_t(im.height) != h)
         return fail(name, "cannot decode image (EXR: decoded size does not match its header)");
 
     Image img;
     img.name = name;
-    img.width = iw;
-    img.height = ih;
+    img.width = im.width;
+    img.height = im.height;
     img.channels = channels;
-    const size_t n = static_cast<size_t>(iw) * static_cast<size_t>(ih);
-    img.f32.resize(n * static_cast<size_t>(channels));
-    for (size_t i = 0; i < n; ++i)
+    const size_t n = static_cast<size_t>(im.width) * static_cast<size_t>(im.height);
+    img.f32.assign(n * static_cast<size_t>(channels), 0.0f);
+    const int src_ch[4] = {grey ? 0 : idx[0], grey ? 0 : idx[1], grey ? 0 : idx[2], idx[3]};
+    // Copies a block of `bw` x `bh` floats per channel (`planes`) to the image at (x0, y0).
+    auto copy_block = [&](unsigned char* const* planes, int x0, int y0, int bw, int bh) -> bool {
+        if (!planes) return false;
         for (int c = 0; c < channels; ++c)
-            img.f32[i * static_cast<size_t>(channels) + static_cast<size_t>(c)] =
-                rgba[4 * i + static_cast<size_t>(c)];
+            if (!planes[src_ch[c]]) return false;
+        for (int j = 0; j < bh; ++j)
+            for (int i = 0; i < bw; ++i) {
+                const int x = x0 + i, y = y0 + j;
+                if (x < 0 || y < 0 || x >= im.width || y >= im.height) continue;
+                const size_t dst = (static_cast<size_t>(y) * static_cast<size_t>(im.width) + static_cast<size_t>(x)) *
+                                   static_cast<size_t>(channels);
+                const size_t src = static_cast<size_t>(j) * static_cast<size_t>(bw) + static_cast<size_t>(i);
+                for (int c = 0; c < channels; ++c)
+                    img.f32[dst + static_cast<size_t>(c)] = reinterpret_cast<const float*>(planes[src_ch[c]])[src];
+            }
+        return true;
+    };
+    bool ok = true;
+    if (header.tiled) {
+        if (!im.tiles || header.tile_size_x <= 0 || header.tile_size_y <= 0) ok = false;
+        for (int t = 0; ok && t < im.num_tiles; ++t) {
+            const EXRTile& tile = im.tiles[t];
+            ok = copy_block(tile.images, tile.offset_x * header.tile_size_x, tile.offset_y * header.tile_size_y,
+                            tile.width, tile.height);
+        }
+    } else {
+        ok = copy_block(im.images, 0, 0, im.width, im.height);
+    }
+    if (!ok) return fail(name, "cannot decode image (EXR: missing pixel data)");
     return {std::move(img), {}};
 }
 
