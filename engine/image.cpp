@@ -106,6 +106,43 @@ struct ExrOwned {
     ExrOwned& operator=(const ExrOwned&) = delete;
 };
 
+// Checks that every chunk of the pixel data lies inside the file before tinyexr decodes it:
+// tinyexr 1.0.1 leaks the channel buffers it allocated when a chunk is cut off (truncated
+// files). Returns "" when complete (or when the layout is one this check does not know, left to
+// tinyexr), else the reason.
+std::string check_exr_chunks(const EXRHeader& header, const uint8_t* data, size_t size, int64_t w, int64_t h) {
+    int64_t chunks = 0;
+    size_t chunk_header = 8;  // scanline: y, data size
+    if (header.tiled) {
+        if (header.tile_level_mode != TINYEXR_TILE_ONE_LEVEL || header.tile_size_x <= 0 || header.tile_size_y <= 0)
+            return "";
+        chunks = ((w + header.tile_size_x - 1) / header.tile_size_x) * ((h + header.tile_size_y - 1) / header.tile_size_y);
+        chunk_header = 20;  // tile x, y, level x, y, data size
+    } else {
+        int lines = 0;
+        switch (header.compression_type) {
+            case TINYEXR_COMPRESSIONTYPE_NONE:
+            case TINYEXR_COMPRESSIONTYPE_RLE:
+            case TINYEXR_COMPRESSIONTYPE_ZIPS: lines = 1; break;
+            case TINYEXR_COMPRESSIONTYPE_ZIP: lines = 16; break;
+            case TINYEXR_COMPRESSIONTYPE_PIZ: lines = 32; break;
+            default: return "";
+        }
+        chunks = (h + lines - 1) / lines;
+    }
+    const size_t table = 8 + size_t(header.header_len);
+    if (chunks <= 0 || table + 8 * size_t(chunks) > size) return "truncated offset table";
+    for (int64_t i = 0; i < chunks; ++i) {
+        uint64_t off = 0;
+        std::memcpy(&off, data + table + 8 * size_t(i), 8);  // little-endian, as EXR is
+        if (off > size || size - off < chunk_header) return "truncated pixel data";
+        int32_t len = 0;
+        std::memcpy(&len, data + off + chunk_header - 4, 4);
+        if (len < 0 || size - off - chunk_header < size_t(len)) return "truncated pixel data";
+    }
+    return "";
+}
+
 ImageLoadResult load_exr(const uint8_t* data, size_t size, const std::string& name) {
     EXRVersion version;
     if (ParseEXRVersionFromMemory(&version, data, size) != TINYEXR_SUCCESS)
@@ -140,6 +177,8 @@ ImageLoadResult load_exr(const uint8_t* data, size_t size, const std::string& na
         if (header.pixel_types[c] == TINYEXR_PIXELTYPE_UINT)
             return fail(name, "cannot decode image (EXR: integer channels are not supported)");
     const int channels = grey ? 1 : idx[3] >= 0 ? 4 : 3;
+    if (std::string bad = check_exr_chunks(header, data, size, w, h); !bad.empty())
+        return fail(name, "cannot decode image (EXR: " + bad + ")");
 
     msg = nullptr;
     const int irc = LoadEXRImageFromMemory(&exr.image, &header, data, size, &msg);
