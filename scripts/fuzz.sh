@@ -2,6 +2,10 @@
 # Builds the libFuzzer targets (fuzz/) with clang + ASan + UBSan in build-fuzz/ and runs each one
 # for a fixed time on a scratch copy of its seed corpus (fuzz/corpus/<target>/).
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET=60] [TARGET...]
+#        FUZZ_RUNS=10000000 scripts/fuzz.sh 0 [TARGET...]   # a number of executions instead of
+#                                                           # a time (SECONDS 0: no time limit)
+# The corpus each target grows is kept in build-fuzz/corpus/<target>/ (FUZZ_CORPUS_DIR), seeded
+# from fuzz/corpus/<target>/ and reused by the next run, so long runs build on each other.
 # Crashing inputs are copied to fuzz/crashes/<target>/; exits 1 if any target crashed.
 # Not part of the default test suite (PTCR_FUZZ is OFF by default).
 #
@@ -56,12 +60,14 @@ summary=()
 for t in "${targets[@]}"; do
   exe="$build/fuzz/$t"
   [ -x "$exe" ] || exe="$(find "$build" -type f -name "$t" -perm -u+x | head -1)"
-  corpus="$work/$t/corpus"; art="$work/$t/artifacts"
-  mkdir -p "$corpus" "$art"
-  cp -r "$root/fuzz/corpus/$t/." "$corpus/" 2>/dev/null || true
+  corpus="${FUZZ_CORPUS_DIR:-$build/corpus}/$t"; art="$work/$t/artifacts"
+  mkdir -p "$corpus" "$art" "$work/$t"
+  cp -rn "$root/fuzz/corpus/$t/." "$corpus/" 2>/dev/null || true
   log="$work/$t/log.txt"
-  echo "== $t: ${secs}s"
-  (cd "$work/$t" && "$exe" -max_total_time="$secs" -rss_limit_mb=4096 -timeout=20 \
+  limits=(-max_total_time="$secs")
+  [ -n "${FUZZ_RUNS:-}" ] && limits=(-runs="$FUZZ_RUNS" -max_total_time="$secs")
+  echo "== $t: ${secs}s${FUZZ_RUNS:+, $FUZZ_RUNS runs}"
+  (cd "$work/$t" && "$exe" "${limits[@]}" -rss_limit_mb=4096 -timeout=20 \
      -print_final_stats=1 -artifact_prefix="$art/" "$corpus" >"$log" 2>&1)
   rc=$?
   execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$')"
