@@ -25,6 +25,22 @@ inline FilmSnapshot render_film(const std::shared_ptr<const RenderScene>& scene,
     return session.snapshot();
 }
 
+/// Bakes `desc` and renders its first camera at w x h and `spp` (independent sampler unless
+/// given), requiring no errors and no invalid samples.
+inline FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
+                           BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
+                           SamplerKind sampler = SamplerKind::Independent) {
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    rs.spp = spp;
+    rs.threads = threads;
+    rs.seed = seed;
+    rs.max_pass_spp = max_pass;
+    rs.integrator.sampler = sampler;
+    return render_film(bake_clean(desc, bake), desc.cameras.at(0), rs);
+}
+
 /// What two scenes must agree on for the same ray.
 enum class SameHit {
     Exact,   ///< the same primitive at the same distance, of the same object

@@ -84,6 +84,27 @@ std::optional<BsdfSample> DielectricLobe::sample_single(const Vec3& wo, Vec2 u, 
     return BsdfSample{wi, tint * (ft / (etap * etap)), p, false, true, etap};
 }
 
+namespace {
+// A direction from a lobe mixed with its multiple-scattering lobe: with probability p_ms a
+// cosine-distributed one, on wo's side with probability p_refl (reflection) and on the other
+// otherwise; else single scattering's, from `single(uc rescaled)`. None for wi.z = 0 or when
+// single scattering gives nothing.
+template <class Single>
+std::optional<Vec3> mixed_direction(const Vec3& wo, Vec2 u, float uc, float p_ms, float p_refl, const Single& single) {
+    Vec3 wi;
+    if (uc < p_ms) {
+        wi = sample_cosine_hemisphere(u);
+        if ((uc / p_ms < p_refl) != (wo.z > 0)) wi.z = -wi.z;
+    } else {
+        auto s = single(std::min((uc - p_ms) / (1.0f - p_ms), 0x1.fffffep-1f));
+        if (!s) return std::nullopt;
+        wi = s->wi;
+    }
+    if (wi.z == 0) return std::nullopt;
+    return wi;
+}
+}  // namespace
+
 // The multiple-scattering lobe (renderer/materials/dielectric_tables.h).
 float DielectricLobe::g(bool inside, float mu) const {
     return std::max(0.0f, 1.0f - dielectric_tables().albedo(inside, std::fabs(mu), ms.r, eta));
@@ -117,19 +138,10 @@ float DielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
 std::optional<BsdfSample> DielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
     if (!has_ms() || wo.z == 0) return sample_single(wo, u, uc);
     // Choose the lost energy's lobe with its share of the energy, then re-use uc.
-    const float p_ms = g(wo.z < 0, wo.z);
-    Vec3 wi;
-    if (uc < p_ms) {
-        const float uc2 = uc / p_ms;
-        const bool refl = uc2 < (wo.z > 0 ? ms.p_refl_out : ms.p_refl_in);
-        wi = sample_cosine_hemisphere(u);
-        if ((wo.z > 0) != refl) wi.z = -wi.z;
-    } else {
-        auto s = sample_single(wo, u, std::min((uc - p_ms) / (1.0f - p_ms), 0x1.fffffep-1f));
-        if (!s) return std::nullopt;
-        wi = s->wi;
-    }
-    if (wi.z == 0) return std::nullopt;
+    const auto w = mixed_direction(wo, u, uc, g(wo.z < 0, wo.z), wo.z > 0 ? ms.p_refl_out : ms.p_refl_in,
+                                   [&](float uc2) { return sample_single(wo, u, uc2); });
+    if (!w) return std::nullopt;
+    const Vec3 wi = *w;
     const float p = pdf(wo, wi);
     if (!(p > 0.0f)) return std::nullopt;
     const bool transmission = (wo.z > 0) != (wi.z > 0);
@@ -228,17 +240,9 @@ float ThinDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
 
 std::optional<BsdfSample> ThinDielectricLobe::sample(const Vec3& wo, Vec2 u, float uc) const {
     if (!ms_on || wo.z == 0) return sample_single(wo, u, uc);
-    const float p_ms = g(wo.z);
-    Vec3 wi;
-    if (uc < p_ms) {
-        wi = sample_cosine_hemisphere(u);
-        if ((uc / p_ms < ms_refl) != (wo.z > 0)) wi.z = -wi.z;
-    } else {
-        auto s = sample_single(wo, u, std::min((uc - p_ms) / (1.0f - p_ms), 0x1.fffffep-1f));
-        if (!s) return std::nullopt;
-        wi = s->wi;
-    }
-    if (wi.z == 0) return std::nullopt;
+    const auto w = mixed_direction(wo, u, uc, g(wo.z), ms_refl, [&](float uc2) { return sample_single(wo, u, uc2); });
+    if (!w) return std::nullopt;
+    const Vec3 wi = *w;
     const float p = pdf(wo, wi);
     if (!(p > 0.0f)) return std::nullopt;
     return BsdfSample{wi, eval(wo, wi), p, false, wo.z * wi.z < 0, 1.0f};

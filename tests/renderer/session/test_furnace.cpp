@@ -2,38 +2,15 @@
 // emitting spheres, smooth and rough glass under a white world).
 #include <catch2/catch.hpp>
 
-#include <algorithm>
-#include <chrono>
-#include <cstdlib>
-#include <limits>
-#include <thread>
+#include <cmath>
 
 #include "engine/builtin_scenes.h"
 #include "engine/mesh_shapes.h"
-#include "renderer/image/image_io.h"
-#include "renderer/scene/render_scene.h"
-#include "renderer/session/render_session.h"
 #include "render_util.h"
 
 using namespace ptcr;
 
-namespace {
-
-FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
-                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
-                    SamplerKind sampler = SamplerKind::Independent) {
-    RenderSettings rs;
-    rs.width = w;
-    rs.height = h;
-    rs.spp = spp;
-    rs.threads = threads;
-    rs.seed = seed;
-    rs.max_pass_spp = max_pass;
-    rs.integrator.sampler = sampler;
-    return test::render_film(test::bake_clean(desc, bake), desc.cameras.at(0), rs);
-}
-
-}  // namespace
+using test::render;
 
 TEST_CASE("White furnace: albedo 1 under a uniform environment of 1 renders exactly 1", "[render][furnace]") {
     for (SamplerKind k : {SamplerKind::Independent, SamplerKind::Sobol}) {

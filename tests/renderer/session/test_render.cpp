@@ -17,23 +17,7 @@
 
 using namespace ptcr;
 
-namespace {
-
-FilmSnapshot render(const SceneDesc& desc, int w, int h, uint64_t spp, int threads = 0,
-                    BakeOptions bake = {}, uint64_t seed = 0, uint32_t max_pass = 64,
-                    SamplerKind sampler = SamplerKind::Independent) {
-    RenderSettings rs;
-    rs.width = w;
-    rs.height = h;
-    rs.spp = spp;
-    rs.threads = threads;
-    rs.seed = seed;
-    rs.max_pass_spp = max_pass;
-    rs.integrator.sampler = sampler;
-    return test::render_film(test::bake_clean(desc, bake), desc.cameras.at(0), rs);
-}
-
-}  // namespace
+using test::render;
 
 TEST_CASE("Firefly clamps bound direct and indirect contributions and are off by default", "[render][clamp]") {
     SceneDesc desc = make_cornell_box();
