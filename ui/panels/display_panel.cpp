@@ -36,8 +36,8 @@ void denoise_section(ViewDenoiseSettings& d, DebugView shown_view) {
 bool display_panel(ViewState& view, ViewDenoiseSettings& denoise) {
     const ViewDenoiseSettings before = denoise;
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 270), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(320, 224), ImGuiCond_FirstUseEver);  // room for the denoiser's controls
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 330, 340), ImGuiCond_FirstUseEver);  // below the Render panel
+    ImGui::SetNextWindowSize(ImVec2(320, 160), ImGuiCond_FirstUseEver);  // above Statistics at 800 px; scrolls
     if (!ImGui::Begin("Display", &view.panels.display)) {
         ImGui::End();
         return false;
